@@ -1,0 +1,869 @@
+"""CoulombMixtureFlow: depth-averaged grain-fluid flow over 3-D terrain.
+
+The component solves the mass balance (19) and the momentum balance (39) of
+Iverson & Denlinger (2001) on a Landlab raster, in the terrain-following frame of
+``docs/theory.md``: vertical thickness ``H`` and the horizontal components ``u`` of
+the bed-tangent velocity. The numerical method is in ``docs/numerics.md``.
+"""
+
+import math
+
+import numpy as np
+from landlab import Component, RasterModelGrid
+
+from .numerics import CLOSED, CORE
+from .numerics.fluxes import face_fluxes
+from .numerics.reconstruction import compute_slopes, max_wave_rate
+from .numerics.topology import (
+    bed_geometry,
+    copy_to_ghosts,
+    looped_twins,
+    node_kinds,
+    wet_bounding_box,
+)
+from .numerics.update import draining_factors, stage_update
+
+_EARTH_PRESSURE = ("coulomb", "hydrostatic")
+_DIFFUSION_METHODS = ("series", "first_term")
+
+# Floor of 1 + grad(b).grad(eta) in g_0 = g / (1 + grad(b).grad(eta)): g_0 <= 2 g.
+# The denominator nears zero only at a sharp tail on a steep plane (DESIGN 2).
+DENOMINATOR_FLOOR = 0.5
+
+# Cells rebuilt around the wet region each sub-step: two RK stages move mass at
+# most one cell each.
+_MARGIN = 2
+
+
+class CoulombMixtureFlow(Component):
+    """Coulomb mixture flow of Iverson & Denlinger (2001) on a raster grid.
+
+    Advances the depth-averaged mass balance (19) and momentum balance (39) of a
+    grain-fluid mixture across three-dimensional terrain. The state is the
+    vertical thickness ``mass_flow__thickness`` (volume per unit horizontal area,
+    so that it adds directly to topography) and the horizontal components of the
+    depth-averaged, bed-tangent velocity. Basal Coulomb friction with the
+    pore-pressure ratio ``lambda = p_bed / sigma_0`` and basal viscous drag
+    ``3 v_f mu v / h`` resist motion; material stops exactly where friction holds
+    it.
+
+    The basal pore pressure ``mass_flow__basal_pore_pressure`` moves with the
+    material as in (59) (without diffusion in this version). Earth pressure is
+    hydrostatic (``k = 1``).
+
+    Boundaries follow ``grid.status_at_node``: closed nodes are walls, open
+    (fixed-value or fixed-gradient) nodes let mass out but not in, and looped nodes
+    are periodic. Thickness on boundary nodes is ignored.
+
+    Parameters
+    ----------
+    grid : RasterModelGrid
+        The grid. Fields ``topographic__elevation`` and ``mass_flow__thickness``
+        must exist at nodes.
+    bed_friction_angle : float or array of float, optional
+        Basal friction angle ``phi_bed`` (degrees, in [0, 90)); a node array may
+        vary in space.
+    internal_friction_angle : float or array of float, optional
+        Internal friction angle ``phi_int`` (degrees, in [0, 90)).
+    mixture_density : float, optional
+        Mixture density ``rho`` (kg/m3, > 0).
+    fluid_viscosity : float, optional
+        Pore-fluid viscosity ``mu`` (Pa s, >= 0).
+    fluid_volume_fraction : float, optional
+        Fluid volume fraction ``v_f`` (in [0, 1]).
+    hydraulic_diffusivity : float, optional
+        Pore-pressure diffusivity ``D`` (m2/s, >= 0). Only 0 (no dissipation) is
+        available in this version.
+    pore_pressure_ratio : float, optional
+        ``kappa`` in [0, 1]: the initial ``lambda`` where no pore-pressure field is
+        given.
+    earth_pressure : {"hydrostatic", "coulomb"}, optional
+        Lateral stress closure. Only ``"hydrostatic"`` (``k = 1``) is available in
+        this version, and is the default.
+    pore_pressure_diffusion : {"series", "first_term"}, optional
+        Form of (63) used for pore-pressure diffusion.
+    curvature : bool, optional
+        Include the centripetal normal stress of (31b) in basal friction.
+    lateral_viscous_stress : bool, optional
+        Include the lateral viscous terms ``v_f mu h lap(v)`` of (39). They are not
+        available in this version, so ``fluid_viscosity > 0`` requires
+        ``lateral_viscous_stress=False``.
+    order : {1, 2}, optional
+        Spatial order of the reconstruction.
+    cfl : float, optional
+        Courant number in (0, 1).
+    g : float, optional
+        Gravitational acceleration (m/s2, > 0).
+    dry_thickness : float, optional
+        Thickness (m, >= 0) below which a cell keeps its mass but has zero
+        velocity.
+
+    Examples
+    --------
+    A 2 m thick block on flat ground with a 20 degree bed friction angle
+    collapses and stops; no material is lost.
+
+    >>> import numpy as np
+    >>> from landlab import RasterModelGrid
+    >>> from landlab_coulomb import CoulombMixtureFlow
+    >>> grid = RasterModelGrid((20, 20), xy_spacing=1.0)
+    >>> _ = grid.add_zeros("topographic__elevation", at="node")
+    >>> h = grid.add_zeros("mass_flow__thickness", at="node")
+    >>> h[(abs(grid.x_of_node - 9.5) < 3) & (abs(grid.y_of_node - 9.5) < 3)] = 2.0
+    >>> flow = CoulombMixtureFlow(
+    ...     grid, bed_friction_angle=20.0, earth_pressure="hydrostatic"
+    ... )
+    >>> volume = flow.volume
+    >>> elapsed = flow.run_until_rest(60.0)
+    >>> flow.is_at_rest
+    True
+    >>> bool(abs(flow.volume - volume) < 1e-12 * volume)
+    True
+    >>> bool(grid.at_node["mass_flow__thickness"].max() < 2.0)
+    True
+
+    References
+    ----------
+    **Required Software Citation(s) Specific to this Component**
+
+    Iverson, R. M., & Denlinger, R. P. (2001). Flow of variably fluidized granular
+    masses across three-dimensional terrain: 1. Coulomb mixture theory. Journal of
+    Geophysical Research, 106(B1), 537-552. https://doi.org/10.1029/2000JB900329
+
+    **Additional References**
+
+    Audusse, E., Bouchut, F., Bristeau, M.-O., Klein, R., & Perthame, B. (2004).
+    A fast and stable well-balanced scheme with hydrostatic reconstruction for
+    shallow water flows. SIAM Journal on Scientific Computing, 25(6), 2050-2065.
+
+    Bollermann, A., Chen, G., Kurganov, A., & Noelle, S. (2013). A well-balanced
+    reconstruction of wet/dry fronts for the shallow water equations. Journal of
+    Scientific Computing, 56, 267-290.
+
+    Mangeney, A., Heinrich, P., & Roche, R. (2000). Analytical solution for testing
+    debris avalanche numerical models. Pure and Applied Geophysics, 157,
+    1081-1096.
+    """
+
+    _name = "CoulombMixtureFlow"
+
+    _unit_agnostic = False
+
+    _cite_as = """
+@article{iverson2001flow,
+  author = {Iverson, Richard M. and Denlinger, Roger P.},
+  title = {Flow of variably fluidized granular masses across three-dimensional
+    terrain: 1. Coulomb mixture theory},
+  journal = {Journal of Geophysical Research: Solid Earth},
+  volume = {106},
+  number = {B1},
+  pages = {537--552},
+  year = {2001},
+  doi = {10.1029/2000JB900329}
+}
+"""
+
+    _info = {
+        "topographic__elevation": {
+            "dtype": float,
+            "intent": "in",
+            "optional": False,
+            "units": "m",
+            "mapping": "node",
+            "doc": "Land surface topographic elevation",
+        },
+        "soil__depth": {
+            "dtype": float,
+            "intent": "inout",
+            "optional": True,
+            "units": "m",
+            "mapping": "node",
+            "doc": "Depth of soil or weathered bedrock",
+        },
+        "mass_flow__thickness": {
+            "dtype": float,
+            "intent": "inout",
+            "optional": False,
+            "units": "m",
+            "mapping": "node",
+            "doc": "Vertical thickness of the flowing grain-fluid mixture",
+        },
+        "mass_flow__x_velocity": {
+            "dtype": float,
+            "intent": "inout",
+            "optional": True,
+            "units": "m/s",
+            "mapping": "node",
+            "doc": "x component of the depth-averaged, bed-tangent velocity",
+        },
+        "mass_flow__y_velocity": {
+            "dtype": float,
+            "intent": "inout",
+            "optional": True,
+            "units": "m/s",
+            "mapping": "node",
+            "doc": "y component of the depth-averaged, bed-tangent velocity",
+        },
+        "mass_flow__basal_pore_pressure": {
+            "dtype": float,
+            "intent": "inout",
+            "optional": True,
+            "units": "Pa",
+            "mapping": "node",
+            "doc": "Pore-fluid pressure at the base of the flowing mixture",
+        },
+        "mass_flow__max_thickness": {
+            "dtype": float,
+            "intent": "out",
+            "optional": False,
+            "units": "m",
+            "mapping": "node",
+            "doc": "Largest vertical flow thickness since the component was made",
+        },
+        "mass_flow__max_speed": {
+            "dtype": float,
+            "intent": "out",
+            "optional": False,
+            "units": "m/s",
+            "mapping": "node",
+            "doc": "Largest along-bed flow speed since the component was made",
+        },
+    }
+
+    def __init__(
+        self,
+        grid,
+        bed_friction_angle=30.0,
+        internal_friction_angle=35.0,
+        mixture_density=2000.0,
+        fluid_viscosity=0.0,
+        fluid_volume_fraction=0.4,
+        hydraulic_diffusivity=0.0,
+        pore_pressure_ratio=0.0,
+        earth_pressure="hydrostatic",
+        pore_pressure_diffusion="series",
+        curvature=True,
+        lateral_viscous_stress=True,
+        order=2,
+        cfl=0.45,
+        g=9.80665,
+        dry_thickness=1e-6,
+    ):
+        super().__init__(grid)
+        if not isinstance(grid, RasterModelGrid):
+            raise ValueError(
+                f"grid: CoulombMixtureFlow needs a RasterModelGrid, "
+                f"not {type(grid).__name__}"
+            )
+        self._shape = grid.shape
+        self._dx = float(grid.dx)
+        self._dy = float(grid.dy)
+        self._kinds = node_kinds(grid.status_at_node, self._shape)
+
+        self._tan_bed_friction = _tangent_of_angle(
+            bed_friction_angle, "bed_friction_angle", grid
+        )
+        self._tan_internal_friction = _tangent_of_angle(
+            internal_friction_angle, "internal_friction_angle", grid
+        )
+        self._density = _checked_number(
+            mixture_density, "mixture_density", "(0, inf)", lambda x: x > 0
+        )
+        self._fluid_viscosity = _checked_number(
+            fluid_viscosity, "fluid_viscosity", "[0, inf)", lambda x: x >= 0
+        )
+        self._fluid_volume_fraction = _checked_number(
+            fluid_volume_fraction,
+            "fluid_volume_fraction",
+            "[0, 1]",
+            lambda x: 0 <= x <= 1,
+        )
+        self._diffusivity = _checked_number(
+            hydraulic_diffusivity, "hydraulic_diffusivity", "[0, inf)", lambda x: x >= 0
+        )
+        self._kappa = _checked_number(
+            pore_pressure_ratio, "pore_pressure_ratio", "[0, 1]", lambda x: 0 <= x <= 1
+        )
+        self._g = _checked_number(g, "g", "(0, inf)", lambda x: x > 0)
+        self._cfl = _checked_number(cfl, "cfl", "(0, 1)", lambda x: 0 < x < 1)
+        self._dry_thickness = _checked_number(
+            dry_thickness, "dry_thickness", "[0, inf)", lambda x: x >= 0
+        )
+        if earth_pressure not in _EARTH_PRESSURE:
+            raise ValueError(
+                f"earth_pressure: must be one of {_EARTH_PRESSURE}, "
+                f"not {earth_pressure!r}"
+            )
+        if pore_pressure_diffusion not in _DIFFUSION_METHODS:
+            raise ValueError(
+                f"pore_pressure_diffusion: must be one of {_DIFFUSION_METHODS}, "
+                f"not {pore_pressure_diffusion!r}"
+            )
+        if order not in (1, 2):
+            raise ValueError(f"order: must be 1 or 2, not {order!r}")
+        if earth_pressure == "coulomb":
+            raise NotImplementedError(
+                "earth_pressure='coulomb' (k_act/pass from (24)/(25)) is not "
+                "available yet; use earth_pressure='hydrostatic'"
+            )
+        if self._diffusivity > 0.0:
+            raise NotImplementedError(
+                "hydraulic_diffusivity > 0 (pore-pressure diffusion, (63)) is not "
+                "available yet; use hydraulic_diffusivity=0"
+            )
+        if self._fluid_viscosity > 0.0 and lateral_viscous_stress:
+            raise NotImplementedError(
+                "fluid_viscosity > 0 with lateral viscous stresses is not available "
+                "yet; pass lateral_viscous_stress=False to keep only basal drag"
+            )
+        self._order = int(order)
+        self._curvature = bool(curvature)
+        self._earth_pressure = earth_pressure
+        self._pore_pressure_diffusion = pore_pressure_diffusion
+
+        self._allocate()
+        self._ghost, self._twin = looped_twins(self._kinds)
+        self._looped = self._ghost.size > 0
+        if self._looped:
+            self._bed = np.empty(self._shape)
+        else:
+            self._bed = grid.at_node["topographic__elevation"].reshape(self._shape)
+        self._time = 0.0
+        self._outflow = 0.0
+        self._is_at_rest = False
+        self._pore_pressure_clips = 0
+        self._redone_steps = 0
+
+        self._validate_fields()
+        self._sync_from_fields()
+        sigma0 = self._static_normal_stress()
+        core = self._kinds == CORE
+        if "mass_flow__basal_pore_pressure" in grid.at_node:
+            excess = self._pressure[core] - sigma0[core]
+            if np.any(excess > 1e-9 * np.maximum(sigma0[core], 1.0)):
+                raise ValueError(
+                    "mass_flow__basal_pore_pressure: must be in [0, sigma_0] on core "
+                    "nodes, sigma_0 being the static basal normal stress rho g_0 H "
+                    "(lambda <= 1)"
+                )
+
+        # Validation is complete: from here on the grid may be changed.
+        self.initialize_output_fields()
+        for name in (
+            "mass_flow__x_velocity",
+            "mass_flow__y_velocity",
+            "mass_flow__basal_pore_pressure",
+        ):
+            if name not in grid.at_node:
+                grid.add_zeros(name, at="node", units=self._info[name]["units"])
+                if name == "mass_flow__basal_pore_pressure" and self._kappa > 0.0:
+                    p = grid.at_node[name].reshape(self._shape)
+                    p[core] = self._kappa * sigma0[core]
+        self._max_thickness = grid.at_node["mass_flow__max_thickness"].reshape(
+            self._shape
+        )
+        self._max_speed = grid.at_node["mass_flow__max_speed"].reshape(self._shape)
+        self._sync_from_fields()
+
+    # -- public API -------------------------------------------------------------
+
+    @property
+    def time(self):
+        """Simulated seconds since the component was made."""
+        return self._time
+
+    @property
+    def volume(self):
+        """Volume of the flowing mixture on the core nodes (m3)."""
+        h = self._grid.at_node["mass_flow__thickness"]
+        return float(h[self._grid.core_nodes].sum()) * self._dx * self._dy
+
+    @property
+    def outflow_volume(self):
+        """Volume (m3) that has left through open boundaries."""
+        return self._outflow
+
+    @property
+    def is_at_rest(self):
+        """True if the last sub-step changed no thickness and left every velocity 0.
+
+        False before the first step: a release starts at rest but is not a
+        deposit. Pore-pressure diffusion in a static deposit is not motion.
+        """
+        return self._is_at_rest
+
+    @property
+    def pore_pressure_clip_count(self):
+        """How often a pore pressure was clipped to [0, sigma_0] since creation."""
+        return self._pore_pressure_clips
+
+    @property
+    def redone_step_count(self):
+        """Sub-steps redone with a smaller step because a stage broke CFL 1."""
+        return self._redone_steps
+
+    def calc_time_step(self):
+        """Largest stable time step (s) for the current state (CFL condition).
+
+        Returns ``inf`` when nothing is wet.
+        """
+        self._sync_from_fields()
+        r0, r1, c0, c1 = self._region()
+        if r1 <= r0:
+            return math.inf
+        self._prepare_stage(self._thickness, self._u, self._v, r0, r1, c0, c1)
+        rate = max_wave_rate(
+            self._thickness,
+            self._u,
+            self._v,
+            self._static_gravity,
+            self._kinds,
+            self._dx,
+            self._dy,
+            r0,
+            r1,
+            c0,
+            c1,
+        )
+        return self._cfl / rate if rate > 0.0 else math.inf
+
+    def run_one_step(self, dt):
+        """Advance the flow by ``dt`` seconds, sub-stepping internally.
+
+        Parameters
+        ----------
+        dt : float
+            Duration (s, >= 0).
+        """
+        dt = _checked_number(dt, "dt", "[0, inf)", lambda x: x >= 0)
+        self._advance(dt, stop_at_rest=False)
+
+    def run_until_rest(self, max_time):
+        """Run until the first sub-step after which :attr:`is_at_rest` holds.
+
+        Parameters
+        ----------
+        max_time : float
+            Most simulated seconds to run (>= 0).
+
+        Returns
+        -------
+        float
+            The simulated seconds that were run.
+        """
+        max_time = _checked_number(max_time, "max_time", "[0, inf)", lambda x: x >= 0)
+        return self._advance(max_time, stop_at_rest=True)
+
+    def deposit(self):
+        """Add the flow thickness to the topography and zero the flow.
+
+        The thickness on core nodes is added to ``topographic__elevation`` and, if
+        it exists, to ``soil__depth``; thickness, velocity and pore pressure are
+        then set to zero.
+        """
+        at_node = self._grid.at_node
+        core = self._grid.core_nodes
+        thickness = at_node["mass_flow__thickness"]
+        at_node["topographic__elevation"][core] += thickness[core]
+        if "soil__depth" in at_node:
+            at_node["soil__depth"][core] += thickness[core]
+        for name in (
+            "mass_flow__thickness",
+            "mass_flow__x_velocity",
+            "mass_flow__y_velocity",
+            "mass_flow__basal_pore_pressure",
+        ):
+            at_node[name][core] = 0.0
+        self._is_at_rest = False
+
+    # -- internals --------------------------------------------------------------
+
+    def _validate_fields(self):
+        """Check the input fields; raise ValueError before anything is changed."""
+        at_node = self._grid.at_node
+        core = self._kinds.reshape(-1) == CORE
+        usable = self._kinds.reshape(-1) != CLOSED
+        z = at_node["topographic__elevation"]
+        if not np.all(np.isfinite(z[usable])):
+            raise ValueError(
+                "topographic__elevation: must be finite on every node that is not "
+                "closed"
+            )
+        h = at_node["mass_flow__thickness"]
+        if not np.all(np.isfinite(h[core])) or np.any(h[core] < 0.0):
+            raise ValueError(
+                "mass_flow__thickness: must be finite and in [0, inf) on core nodes"
+            )
+        for name in ("mass_flow__x_velocity", "mass_flow__y_velocity"):
+            if name in at_node and not np.all(np.isfinite(at_node[name][core])):
+                raise ValueError(f"{name}: must be finite on core nodes")
+        if "mass_flow__basal_pore_pressure" in at_node:
+            p = at_node["mass_flow__basal_pore_pressure"][core]
+            if not np.all(np.isfinite(p)) or np.any(p < 0.0):
+                raise ValueError(
+                    "mass_flow__basal_pore_pressure: must be finite and in "
+                    "[0, sigma_0] on core nodes"
+                )
+
+    def _allocate(self):
+        shape = self._shape
+        self._u1 = np.zeros(shape)
+        self._v1 = np.zeros(shape)
+        self._h1 = np.zeros(shape)
+        self._slope_h = np.zeros((2, *shape))
+        self._slope_eta = np.zeros((2, *shape))
+        self._slope_u = np.zeros((2, *shape))
+        self._slope_v = np.zeros((2, *shape))
+        self._static_gravity = np.full(shape, self._g)
+        self._coulomb = np.zeros(shape)
+        self._factor = np.ones(shape)
+        self._bed_dx = np.zeros(shape)
+        self._bed_dy = np.zeros(shape)
+        self._bed_dxx = np.zeros(shape)
+        self._bed_dyy = np.zeros(shape)
+        self._bed_dxy = np.zeros(shape)
+        self._cos_theta = np.ones(shape)
+        self._faces = [
+            tuple(np.zeros(shape) for _ in range(4)) for _direction in range(2)
+        ]
+        self._set_scalar_count(0)
+        self._box = (0, 0, 0, 0)
+
+    def _set_scalar_count(self, count):
+        shape = self._shape
+        self._nscalars = count
+        self._s1 = np.zeros((count, *shape))
+        self._slope_s = np.zeros((2, count, *shape))
+        self._face_scalars = [np.zeros((count, *shape)) for _ in range(2)]
+
+    def _sync_from_fields(self):
+        """Re-read the grid's fields: users may change them between calls."""
+        at_node = self._grid.at_node
+        shape = self._shape
+        self._thickness = at_node["mass_flow__thickness"].reshape(shape)
+        for attribute, name in (
+            ("_u", "mass_flow__x_velocity"),
+            ("_v", "mass_flow__y_velocity"),
+        ):
+            if name in at_node:
+                setattr(self, attribute, at_node[name].reshape(shape))
+            else:
+                setattr(self, attribute, np.zeros(shape))
+        if "mass_flow__basal_pore_pressure" in at_node:
+            self._pressure = at_node["mass_flow__basal_pore_pressure"].reshape(shape)
+        else:
+            self._pressure = np.zeros(shape)
+        # Pore pressure is transported only where a scene has any (DESIGN 3).
+        transported = 1 if np.any(self._pressure > 0.0) else 0
+        if transported != self._nscalars:
+            self._set_scalar_count(transported)
+        self._scalars = self._pressure.reshape(1, *shape)[: self._nscalars]
+        if self._looped:
+            self._bed[:] = at_node["topographic__elevation"].reshape(shape)
+            for array in (self._bed, self._thickness, self._u, self._v, self._pressure):
+                copy_to_ghosts(array, self._ghost, self._twin)
+        nrows, ncols = shape
+        self._box = wet_bounding_box(self._thickness, self._kinds, 0, nrows, 0, ncols)
+
+    def _region(self):
+        """Cells updated this sub-step: the wet box plus a margin (whole grid if
+        looped)."""
+        r0, r1, c0, c1 = self._box
+        if r1 <= r0:
+            return 0, 0, 0, 0
+        nrows, ncols = self._shape
+        if self._looped:
+            return 0, nrows, 0, ncols
+        return (
+            max(r0 - _MARGIN, 0),
+            min(r1 + _MARGIN, nrows),
+            max(c0 - _MARGIN, 0),
+            min(c1 + _MARGIN, ncols),
+        )
+
+    def _static_normal_stress(self):
+        """sigma_0 = rho g_0 H on every node (Pa), from the current fields."""
+        nrows, ncols = self._shape
+        self._geometry(0, nrows, 0, ncols)
+        self._prepare_stage(self._thickness, self._u, self._v, 0, nrows, 0, ncols)
+        return self._density * self._static_gravity * self._thickness
+
+    def _geometry(self, r0, r1, c0, c1):
+        bed_geometry(
+            self._bed,
+            self._kinds,
+            self._dx,
+            self._dy,
+            r0,
+            r1,
+            c0,
+            c1,
+            self._bed_dx,
+            self._bed_dy,
+            self._bed_dxx,
+            self._bed_dyy,
+            self._bed_dxy,
+            self._cos_theta,
+        )
+
+    def _grown(self, r0, r1, c0, c1):
+        nrows, ncols = self._shape
+        return max(r0 - 1, 0), min(r1 + 1, nrows), max(c0 - 1, 0), min(c1 + 1, ncols)
+
+    def _prepare_stage(self, thickness, u, v, r0, r1, c0, c1, scalars=None):
+        """Bed geometry, slopes, g_0 and Coulomb coefficients on the region + 1."""
+        ra, rb, ca, cb = self._grown(r0, r1, c0, c1)
+        if scalars is None:
+            scalars = self._scalars
+        pressure = scalars[0] if self._nscalars else self._pressure
+        compute_slopes(
+            thickness,
+            u,
+            v,
+            scalars,
+            pressure,
+            self._bed,
+            self._kinds,
+            self._bed_dx,
+            self._bed_dy,
+            self._tan_bed_friction,
+            self._density,
+            self._g,
+            DENOMINATOR_FLOOR,
+            self._dry_thickness,
+            self._dx,
+            self._dy,
+            ra,
+            rb,
+            ca,
+            cb,
+            self._slope_h,
+            self._slope_eta,
+            self._slope_u,
+            self._slope_v,
+            self._slope_s,
+            self._static_gravity,
+            self._coulomb,
+        )
+        if self._looped:
+            for array in (
+                *self._slope_h,
+                *self._slope_eta,
+                *self._slope_u,
+                *self._slope_v,
+                *self._slope_s.reshape(-1, *self._shape),
+                self._static_gravity,
+                self._coulomb,
+            ):
+                copy_to_ghosts(array, self._ghost, self._twin)
+
+    def _stage(self, a0, a1, dt, state_in, state_out, region, last, prepared):
+        r0, r1, c0, c1 = region
+        h_in, u_in, v_in, s_in = state_in
+        if not prepared:
+            self._prepare_stage(h_in, u_in, v_in, r0, r1, c0, c1, scalars=s_in)
+        for direction, spacing in ((0, self._dx), (1, self._dy)):
+            mass, left, right, tangential = self._faces[direction]
+            lo_r = r0 - direction
+            lo_c = c0 - (1 - direction)
+            face_fluxes(
+                direction,
+                self._order,
+                h_in,
+                u_in,
+                v_in,
+                s_in,
+                self._bed,
+                self._kinds,
+                self._slope_h,
+                self._slope_eta,
+                self._slope_u,
+                self._slope_v,
+                self._slope_s,
+                self._static_gravity,
+                self._coulomb,
+                self._dry_thickness,
+                spacing,
+                max(lo_r, 0),
+                r1,
+                max(lo_c, 0),
+                c1,
+                mass,
+                left,
+                right,
+                tangential,
+                self._face_scalars[direction],
+            )
+        (mx, lx, rx, tx), (my, ly, ry, ty) = self._faces
+        draining_factors(
+            h_in,
+            self._kinds,
+            mx,
+            my,
+            dt,
+            self._dx,
+            self._dy,
+            r0,
+            r1,
+            c0,
+            c1,
+            self._factor,
+        )
+        if self._looped:
+            copy_to_ghosts(self._factor, self._ghost, self._twin)
+        h_out, u_out, v_out, s_out = state_out
+        drag = 3.0 * self._fluid_volume_fraction * self._fluid_viscosity / self._density
+        result = stage_update(
+            a0,
+            a1,
+            dt,
+            self._order,
+            self._curvature,
+            self._thickness,
+            self._u,
+            self._v,
+            self._scalars,
+            h_in,
+            u_in,
+            v_in,
+            s_in,
+            h_out,
+            u_out,
+            v_out,
+            s_out,
+            self._kinds,
+            self._factor,
+            mx,
+            lx,
+            rx,
+            tx,
+            self._face_scalars[0],
+            my,
+            ly,
+            ry,
+            ty,
+            self._face_scalars[1],
+            self._slope_h,
+            self._slope_eta,
+            self._static_gravity,
+            self._coulomb,
+            self._bed_dx,
+            self._bed_dy,
+            self._bed_dxx,
+            self._bed_dyy,
+            self._bed_dxy,
+            self._cos_theta,
+            drag,
+            self._density,
+            self._g,
+            self._dry_thickness,
+            self._dx,
+            self._dy,
+            r0,
+            r1,
+            c0,
+            c1,
+            last,
+            self._max_thickness,
+            self._max_speed,
+        )
+        if self._looped:
+            for array in (h_out, u_out, v_out, *s_out):
+                copy_to_ghosts(array, self._ghost, self._twin)
+        return result
+
+    def _substep(self, dt_max):
+        """One SSP-RK2 step; returns ``(dt_taken, moved)`` or ``(0, None)`` if dry."""
+        region = self._region()
+        r0, r1, c0, c1 = region
+        if r1 <= r0:
+            return dt_max, 0
+        ra, rb, ca, cb = self._grown(*region)
+        self._geometry(ra, rb, ca, cb)
+        self._prepare_stage(self._thickness, self._u, self._v, r0, r1, c0, c1)
+        rate = max_wave_rate(
+            self._thickness,
+            self._u,
+            self._v,
+            self._static_gravity,
+            self._kinds,
+            self._dx,
+            self._dy,
+            r0,
+            r1,
+            c0,
+            c1,
+        )
+        dt = min(dt_max, self._cfl / rate) if rate > 0.0 else dt_max
+
+        # Stage 1 writes U1 on the region; the ring around it is dry and at rest.
+        window = (slice(ra, rb), slice(ca, cb))
+        self._h1[window] = self._thickness[window]
+        self._u1[window] = self._u[window]
+        self._v1[window] = self._v[window]
+        self._s1[(slice(None), *window)] = self._scalars[(slice(None), *window)]
+        state0 = (self._thickness, self._u, self._v, self._scalars)
+        state1 = (self._h1, self._u1, self._v1, self._s1)
+        while True:
+            rate1, _, clipped1, out1 = self._stage(
+                0.0, 1.0, dt, state0, state1, region, last=False, prepared=True
+            )
+            if rate1 * dt <= 1.0:
+                break
+            # The stage broke CFL 1 (a release from rest accelerates fast): redo.
+            self._redone_steps += 1
+            dt = self._cfl / rate1
+        _, moved, clipped2, out2 = self._stage(
+            0.5, 0.5, dt, state1, state0, region, last=True, prepared=False
+        )
+        self._outflow += 0.5 * dt * (out1 + out2)
+        self._pore_pressure_clips += int(clipped1 + clipped2)
+        self._box = wet_bounding_box(self._thickness, self._kinds, r0, r1, c0, c1)
+        return dt, moved
+
+    def _advance(self, duration, stop_at_rest):
+        self._sync_from_fields()
+        elapsed = 0.0
+        while elapsed < duration:
+            remaining = duration - elapsed
+            dt, moved = self._substep(remaining)
+            if remaining - dt <= 1e-12 * duration:
+                dt = remaining
+            elapsed += dt
+            self._time += dt
+            self._is_at_rest = moved == 0
+            if stop_at_rest and self._is_at_rest:
+                break
+        return elapsed
+
+
+def _checked_number(value, name, allowed, is_allowed):
+    """``float(value)``, or a ValueError naming the parameter and its range."""
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(
+            f"{name}: must be a number in {allowed}, not {value!r}"
+        ) from None
+    if not math.isfinite(number) or not is_allowed(number):
+        raise ValueError(f"{name}: must be in {allowed}, not {value!r}")
+    return number
+
+
+def _tangent_of_angle(angle, name, grid):
+    """tan of an angle in degrees given as a float or a node array, as (rows, cols)."""
+    values = np.asarray(angle, dtype=float)
+    if values.ndim == 0:
+        values = np.full(grid.number_of_nodes, float(values))
+    elif values.shape != (grid.number_of_nodes,):
+        raise ValueError(
+            f"{name}: must be a float or an array of one value per node "
+            f"({grid.number_of_nodes}), not shape {values.shape}"
+        )
+    if (
+        not np.all(np.isfinite(values))
+        or np.any(values < 0.0)
+        or np.any(values >= 90.0)
+    ):
+        raise ValueError(f"{name}: must be in [0, 90) degrees")
+    return np.tan(np.radians(values)).reshape(grid.shape)

@@ -1,0 +1,229 @@
+"""Limited slopes for the MUSCL reconstruction, and the per-cell static gravity.
+
+Slopes are stored as differences per cell (face value = cell value +/- slope/2).
+Across a closed or open neighbour every difference is zero. Across a dry
+neighbour the free-surface difference is replaced by the bed difference, so a thin
+layer on a steep bed is reconstructed parallel to the bed instead of as a false
+cliff (DESIGN section 3, "reconstruction on steep, thin layers").
+"""
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from . import CLOSED, OPEN
+
+
+@njit(cache=True, inline="always")
+def minmod(a, b):
+    """The smaller-magnitude argument if both have the same sign, else zero.
+
+    Examples
+    --------
+    >>> minmod(1.0, 3.0), minmod(-2.0, -0.5), minmod(1.0, -1.0)
+    (1.0, -0.5, 0.0)
+    """
+    if a * b <= 0.0:
+        return 0.0
+    if a > 0.0:
+        return min(a, b)
+    return max(a, b)
+
+
+@njit(cache=True, inline="always")
+def _neighbour_usable(r, c, kinds):
+    nrows, ncols = kinds.shape
+    if r < 0 or r >= nrows or c < 0 or c >= ncols:
+        return False
+    kind = kinds[r, c]
+    return kind != CLOSED and kind != OPEN
+
+
+@njit(cache=True, inline="always")
+def _eta_difference(r, c, rn, cn, thickness, bed, dry_thickness):
+    """Free-surface difference to a neighbour; the bed difference if either is dry."""
+    if thickness[r, c] > dry_thickness and thickness[rn, cn] > dry_thickness:
+        return (bed[rn, cn] + thickness[rn, cn]) - (bed[r, c] + thickness[r, c])
+    return bed[rn, cn] - bed[r, c]
+
+
+@njit(cache=True, inline="always")
+def _limited(values, r, c, rm, cm, rp, cp, use_m, use_p):
+    centre = values[r, c]
+    back = centre - values[rm, cm] if use_m else 0.0
+    ahead = values[rp, cp] - centre if use_p else 0.0
+    return minmod(back, ahead)
+
+
+@njit(cache=True, inline="always")
+def _slopes_one_cell(
+    r,
+    c,
+    dr,
+    dc,
+    direction,
+    thickness,
+    u,
+    v,
+    scalars,
+    bed,
+    kinds,
+    dry_thickness,
+    slope_h,
+    slope_eta,
+    slope_u,
+    slope_v,
+    slope_s,
+):
+    rm, cm = r - dr, c - dc
+    rp, cp = r + dr, c + dc
+    use_m = _neighbour_usable(rm, cm, kinds)
+    use_p = _neighbour_usable(rp, cp, kinds)
+    back = (
+        -_eta_difference(r, c, rm, cm, thickness, bed, dry_thickness) if use_m else 0.0
+    )
+    ahead = (
+        _eta_difference(r, c, rp, cp, thickness, bed, dry_thickness) if use_p else 0.0
+    )
+    slope_eta[direction, r, c] = minmod(back, ahead)
+    if thickness[r, c] > dry_thickness:
+        slope_h[direction, r, c] = _limited(
+            thickness, r, c, rm, cm, rp, cp, use_m, use_p
+        )
+        slope_u[direction, r, c] = _limited(u, r, c, rm, cm, rp, cp, use_m, use_p)
+        slope_v[direction, r, c] = _limited(v, r, c, rm, cm, rp, cp, use_m, use_p)
+        for k in range(scalars.shape[0]):
+            slope_s[direction, k, r, c] = _limited(
+                scalars[k], r, c, rm, cm, rp, cp, use_m, use_p
+            )
+    else:
+        slope_h[direction, r, c] = 0.0
+        slope_u[direction, r, c] = 0.0
+        slope_v[direction, r, c] = 0.0
+        for k in range(scalars.shape[0]):
+            slope_s[direction, k, r, c] = 0.0
+
+
+@njit(cache=True, parallel=True)
+def compute_slopes(
+    thickness,
+    u,
+    v,
+    scalars,
+    pore_pressure,
+    bed,
+    kinds,
+    bed_dx,
+    bed_dy,
+    tan_bed_friction,
+    density,
+    gravity,
+    denominator_floor,
+    dry_thickness,
+    dx,
+    dy,
+    r0,
+    r1,
+    c0,
+    c1,
+    slope_h,
+    slope_eta,
+    slope_u,
+    slope_v,
+    slope_s,
+    static_gravity,
+    coulomb,
+):
+    """Limited slopes, the static gravity ``g_0`` and the Coulomb coefficient.
+
+    ``g_0 = g / (1 + grad(b) . grad(eta))`` is the static basal normal stress per
+    unit mass and vertical thickness (DESIGN section 2), with its denominator
+    floored at ``denominator_floor``. ``coulomb = (1 - lambda) tan(phi_bed)`` with
+    ``lambda = p_bed / (rho g_0 H)`` clipped to [0, 1]: the effective-stress
+    friction coefficient of (31a).
+    """
+    for r in prange(r0, r1):
+        for c in range(c0, c1):
+            kind = kinds[r, c]
+            if kind == CLOSED or kind == OPEN:
+                for d in range(2):
+                    slope_h[d, r, c] = 0.0
+                    slope_eta[d, r, c] = 0.0
+                    slope_u[d, r, c] = 0.0
+                    slope_v[d, r, c] = 0.0
+                    for k in range(scalars.shape[0]):
+                        slope_s[d, k, r, c] = 0.0
+                static_gravity[r, c] = gravity
+                coulomb[r, c] = 0.0
+                continue
+            _slopes_one_cell(
+                r,
+                c,
+                0,
+                1,
+                0,
+                thickness,
+                u,
+                v,
+                scalars,
+                bed,
+                kinds,
+                dry_thickness,
+                slope_h,
+                slope_eta,
+                slope_u,
+                slope_v,
+                slope_s,
+            )
+            _slopes_one_cell(
+                r,
+                c,
+                1,
+                0,
+                1,
+                thickness,
+                u,
+                v,
+                scalars,
+                bed,
+                kinds,
+                dry_thickness,
+                slope_h,
+                slope_eta,
+                slope_u,
+                slope_v,
+                slope_s,
+            )
+            tilt_x = bed_dx[r, c] * slope_eta[0, r, c] / dx
+            tilt_y = bed_dy[r, c] * slope_eta[1, r, c] / dy
+            denominator = max(1.0 + (tilt_x + tilt_y), denominator_floor)
+            g0 = gravity / denominator
+            static_gravity[r, c] = g0
+            h = thickness[r, c]
+            ratio = 0.0
+            if h > 0.0:
+                ratio = min(max(pore_pressure[r, c] / (density * g0 * h), 0.0), 1.0)
+            coulomb[r, c] = (1.0 - ratio) * tan_bed_friction[r, c]
+
+
+@njit(cache=True, parallel=True)
+def max_wave_rate(thickness, u, v, static_gravity, kinds, dx, dy, r0, r1, c0, c1):
+    """Largest ``(|u| + a)/dx + (|v| + a)/dy`` over core cells, ``a = sqrt(g_0 H)``.
+
+    A stable explicit step is ``cfl / rate``.
+    """
+    rates = np.zeros(r1 - r0)
+    for r in prange(r0, r1):
+        best = 0.0
+        for c in range(c0, c1):
+            if kinds[r, c] != 0:
+                continue
+            h = thickness[r, c]
+            if h <= 0.0:
+                continue
+            a = math.sqrt(static_gravity[r, c] * h)
+            rate = (abs(u[r, c]) + a) / dx + (abs(v[r, c]) + a) / dy
+            best = max(best, rate)
+        rates[r - r0] = best
+    return rates.max() if rates.size else 0.0
