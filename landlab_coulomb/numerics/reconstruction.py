@@ -80,6 +80,16 @@ def _slopes_one_cell(
     rp, cp = r + dr, c + dc
     use_m = _neighbour_usable(rm, cm, kinds)
     use_p = _neighbour_usable(rp, cp, kinds)
+    if thickness[r, c] <= dry_thickness:
+        # A dry cell is flat inside: its faces keep its own bed elevation, so a
+        # dry bank above a lake never dips below the shoreline (lake at rest).
+        slope_eta[direction, r, c] = 0.0
+        slope_h[direction, r, c] = 0.0
+        slope_u[direction, r, c] = 0.0
+        slope_v[direction, r, c] = 0.0
+        for k in range(scalars.shape[0]):
+            slope_s[direction, k, r, c] = 0.0
+        return
     back = (
         -_eta_difference(r, c, rm, cm, thickness, bed, dry_thickness) if use_m else 0.0
     )
@@ -87,22 +97,13 @@ def _slopes_one_cell(
         _eta_difference(r, c, rp, cp, thickness, bed, dry_thickness) if use_p else 0.0
     )
     slope_eta[direction, r, c] = minmod(back, ahead)
-    if thickness[r, c] > dry_thickness:
-        slope_h[direction, r, c] = _limited(
-            thickness, r, c, rm, cm, rp, cp, use_m, use_p
+    slope_h[direction, r, c] = _limited(thickness, r, c, rm, cm, rp, cp, use_m, use_p)
+    slope_u[direction, r, c] = _limited(u, r, c, rm, cm, rp, cp, use_m, use_p)
+    slope_v[direction, r, c] = _limited(v, r, c, rm, cm, rp, cp, use_m, use_p)
+    for k in range(scalars.shape[0]):
+        slope_s[direction, k, r, c] = _limited(
+            scalars[k], r, c, rm, cm, rp, cp, use_m, use_p
         )
-        slope_u[direction, r, c] = _limited(u, r, c, rm, cm, rp, cp, use_m, use_p)
-        slope_v[direction, r, c] = _limited(v, r, c, rm, cm, rp, cp, use_m, use_p)
-        for k in range(scalars.shape[0]):
-            slope_s[direction, k, r, c] = _limited(
-                scalars[k], r, c, rm, cm, rp, cp, use_m, use_p
-            )
-    else:
-        slope_h[direction, r, c] = 0.0
-        slope_u[direction, r, c] = 0.0
-        slope_v[direction, r, c] = 0.0
-        for k in range(scalars.shape[0]):
-            slope_s[direction, k, r, c] = 0.0
 
 
 @njit(cache=True, parallel=True)
@@ -195,12 +196,17 @@ def compute_slopes(
                 slope_v,
                 slope_s,
             )
-            tilt_x = bed_dx[r, c] * slope_eta[0, r, c] / dx
-            tilt_y = bed_dy[r, c] * slope_eta[1, r, c] / dy
+            h = thickness[r, c]
+            if h > dry_thickness:
+                tilt_x = bed_dx[r, c] * slope_eta[0, r, c] / dx
+                tilt_y = bed_dy[r, c] * slope_eta[1, r, c] / dy
+            else:
+                # Mass arriving in a dry cell is taken as parallel to the bed.
+                tilt_x = bed_dx[r, c] * bed_dx[r, c]
+                tilt_y = bed_dy[r, c] * bed_dy[r, c]
             denominator = max(1.0 + (tilt_x + tilt_y), denominator_floor)
             g0 = gravity / denominator
             static_gravity[r, c] = g0
-            h = thickness[r, c]
             ratio = 0.0
             if h > 0.0:
                 ratio = min(max(pore_pressure[r, c] / (density * g0 * h), 0.0), 1.0)

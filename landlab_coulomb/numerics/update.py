@@ -147,9 +147,14 @@ def stage_update(
 
             h_in = in_h[r, c]
             h_inner = h_in - dt * div_h
-            # Bed slope as reconstructed (exact on planes, well-balanced at rest).
-            bed_sx = (slope_eta[0, r, c] - slope_h[0, r, c]) / dx
-            bed_sy = (slope_eta[1, r, c] - slope_h[1, r, c]) / dy
+            # Bed slope as reconstructed (exact on planes, well-balanced at rest);
+            # for a cell that was dry, the bed gradient under the arriving mass.
+            if h_in > dry_thickness:
+                bed_sx = (slope_eta[0, r, c] - slope_h[0, r, c]) / dx
+                bed_sy = (slope_eta[1, r, c] - slope_h[1, r, c]) / dy
+            else:
+                bed_sx = bed_dx[r, c]
+                bed_sy = bed_dy[r, c]
             g0 = static_gravity[r, c]
             # Gravity along the bed acts on the mass present after the flux step,
             # so newly wetted front cells are driven as well as braked. At first
