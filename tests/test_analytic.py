@@ -629,7 +629,10 @@ def test_cap_profile_conserves_volume_and_solves_equations():
 
 def test_cap_validity_means_rear_never_moves_upslope():
     # valid case: rear speed m t - L'(t) >= 0 for all t; invalid: < 0 early on
-    for slope, expect in ((35.0, True), (21.0, False)):
+    # 2 K H0 / L0 = 2 * 0.8 * 1.5 / 10 = 0.24; tan20 = 0.36397, so the bound
+    # tan(zeta) = 0.60397 is zeta = 31.13 deg: 30.5 deg (tan 0.58905) fails,
+    # 31.8 deg (tan 0.61994) holds
+    for slope, expect in ((35.0, True), (31.8, True), (30.5, False), (21.0, False)):
         kw = dict(CAP, slope_angle=slope)
         valid = an.savage_hutter_cap_validity(
             kw["initial_half_length"],

@@ -19,12 +19,12 @@ from . import CORE, GHOST, OPEN
 from .riemann import hll_flux, wall_momentum_flux
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _is_cell(kind):
     return kind == CORE or kind == GHOST
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _clear(face_mass, face_left, face_right, face_tangential, face_scalar, r, c):
     face_mass[r, c] = 0.0
     face_left[r, c] = 0.0
@@ -34,7 +34,7 @@ def _clear(face_mass, face_left, face_right, face_tangential, face_scalar, r, c)
         face_scalar[k, r, c] = 0.0
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model="numpy")
 def face_fluxes(
     direction,
     order,

@@ -15,7 +15,7 @@ import math
 from numba import njit
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def coulomb_deceleration(
     u, v, bed_dx, bed_dy, cos_theta, coulomb, static_gravity, curvature_term, gravity
 ):
@@ -47,7 +47,7 @@ def coulomb_deceleration(
     return coulomb * static_gravity * normal * direction_factor
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def project_velocity(u, v, dt, deceleration, drag_rate):
     """Apply ``|u| <- max(0, |u| - dt a) / (1 + dt b)`` to the vector ``(u, v)``.
 

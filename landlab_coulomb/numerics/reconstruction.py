@@ -15,7 +15,7 @@ from numba import njit, prange
 from . import CLOSED, OPEN
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def minmod(a, b):
     """The smaller-magnitude argument if both have the same sign, else zero.
 
@@ -31,7 +31,7 @@ def minmod(a, b):
     return max(a, b)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _neighbour_usable(r, c, kinds):
     nrows, ncols = kinds.shape
     if r < 0 or r >= nrows or c < 0 or c >= ncols:
@@ -40,7 +40,7 @@ def _neighbour_usable(r, c, kinds):
     return kind != CLOSED and kind != OPEN
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _eta_difference(r, c, rn, cn, thickness, bed, dry_thickness):
     """Free-surface difference to a neighbour; the bed difference if either is dry."""
     if thickness[r, c] > dry_thickness and thickness[rn, cn] > dry_thickness:
@@ -48,7 +48,7 @@ def _eta_difference(r, c, rn, cn, thickness, bed, dry_thickness):
     return bed[rn, cn] - bed[r, c]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _limited(values, r, c, rm, cm, rp, cp, use_m, use_p):
     centre = values[r, c]
     back = centre - values[rm, cm] if use_m else 0.0
@@ -56,7 +56,7 @@ def _limited(values, r, c, rm, cm, rp, cp, use_m, use_p):
     return minmod(back, ahead)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _slopes_one_cell(
     r,
     c,
@@ -106,7 +106,7 @@ def _slopes_one_cell(
         )
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model="numpy")
 def compute_slopes(
     thickness,
     u,
@@ -213,7 +213,7 @@ def compute_slopes(
             coulomb[r, c] = (1.0 - ratio) * tan_bed_friction[r, c]
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model="numpy")
 def max_wave_rate(thickness, u, v, static_gravity, kinds, dx, dy, r0, r1, c0, c1):
     """Largest ``(|u| + a)/dx + (|v| + a)/dy`` over core cells, ``a = sqrt(g_0 H)``.
 

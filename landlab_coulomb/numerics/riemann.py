@@ -11,7 +11,7 @@ import math
 from numba import njit
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def einfeldt_speeds(h_left, u_left, h_right, u_right, gravity):
     """Lower and upper signal speeds (Einfeldt 1988), dry states included.
 
@@ -33,7 +33,7 @@ def einfeldt_speeds(h_left, u_left, h_right, u_right, gravity):
     return min(u_left - a_left, u_roe - a_roe), max(u_right + a_right, u_roe + a_roe)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def hll_flux(h_left, u_left, h_right, u_right, gravity):
     """HLL mass and normal-momentum fluxes between two states.
 
@@ -65,7 +65,7 @@ def hll_flux(h_left, u_left, h_right, u_right, gravity):
     return mass, momentum
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def wall_momentum_flux(h, u_toward_wall, gravity):
     """Momentum flux on a free-slip wall: the HLL flux against the mirror state.
 

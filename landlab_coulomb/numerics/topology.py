@@ -66,7 +66,7 @@ def looped_twins(kinds):
     return ghost[is_copy].astype(np.int64), twin[is_copy].astype(np.int64)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def copy_to_ghosts(array2d, ghost, twin):
     """Overwrite looped ghost nodes with their twins' values (in place)."""
     flat = array2d.reshape(-1)
@@ -74,13 +74,13 @@ def copy_to_ghosts(array2d, ghost, twin):
         flat[ghost[k]] = flat[twin[k]]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _usable(r, c, kinds):
     nrows, ncols = kinds.shape
     return 0 <= r < nrows and 0 <= c < ncols and kinds[r, c] != CLOSED
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _derivative(bed, kinds, r, c, dr, dc, spacing):
     """First and second differences along one axis, never reading closed nodes."""
     back = _usable(r - dr, c - dc, kinds)
@@ -97,7 +97,7 @@ def _derivative(bed, kinds, r, c, dr, dc, spacing):
     return 0.0, 0.0
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model="numpy")
 def bed_geometry(
     bed,
     kinds,
@@ -147,7 +147,7 @@ def bed_geometry(
             cos_theta[r, c] = 1.0 / math.sqrt(1.0 + (gx * gx + gy * gy))
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model="numpy")
 def wet_bounding_box(thickness, kinds, row_lo, row_hi, col_lo, col_hi):
     """Bounding box ``(r0, r1, c0, c1)`` of core/ghost nodes with thickness > 0.
 

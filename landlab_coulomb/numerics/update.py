@@ -14,7 +14,7 @@ from . import CORE, OPEN
 from .friction import coulomb_deceleration, project_velocity
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model="numpy")
 def draining_factors(
     thickness, kinds, mass_x, mass_y, dt, dx, dy, r0, r1, c0, c1, factor
 ):
@@ -41,7 +41,7 @@ def draining_factors(
                 factor[r, c] = h / out
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model="numpy")
 def stage_update(
     a0,
     a1,
