@@ -13,7 +13,7 @@ from landlab import Component, RasterModelGrid
 
 from .numerics import CLOSED, CORE
 from .numerics.fluxes import face_fluxes
-from .numerics.reconstruction import compute_slopes, max_wave_rate
+from .numerics.reconstruction import compute_slopes
 from .numerics.topology import (
     bed_geometry,
     copy_to_ghosts,
@@ -333,6 +333,7 @@ class CoulombMixtureFlow(Component):
         self._is_at_rest = False
         self._pore_pressure_clips = 0
         self._redone_steps = 0
+        self._substeps = 0
 
         self._validate_fields()
         self._sync_from_fields()
@@ -398,6 +399,11 @@ class CoulombMixtureFlow(Component):
         return self._pore_pressure_clips
 
     @property
+    def substep_count(self):
+        """Internal SSP-RK2 sub-steps taken since creation (redone ones excluded)."""
+        return self._substeps
+
+    @property
     def redone_step_count(self):
         """Sub-steps redone with a smaller step because a stage broke CFL 1."""
         return self._redone_steps
@@ -411,20 +417,8 @@ class CoulombMixtureFlow(Component):
         r0, r1, c0, c1 = self._region()
         if r1 <= r0:
             return math.inf
-        self._prepare_stage(self._thickness, self._u, self._v, r0, r1, c0, c1)
-        rate = max_wave_rate(
-            self._thickness,
-            self._u,
-            self._v,
-            self._static_gravity,
-            self._kinds,
-            self._dx,
-            self._dy,
-            r0,
-            r1,
-            c0,
-            c1,
-        )
+        self._geometry(*self._grown(r0, r1, c0, c1))
+        rate = self._prepare_stage(self._thickness, self._u, self._v, r0, r1, c0, c1)
         return self._cfl / rate if rate > 0.0 else math.inf
 
     def run_one_step(self, dt):
@@ -616,7 +610,7 @@ class CoulombMixtureFlow(Component):
         if scalars is None:
             scalars = self._scalars
         pressure = scalars[0] if self._nscalars else self._pressure
-        compute_slopes(
+        rate = compute_slopes(
             thickness,
             u,
             v,
@@ -656,6 +650,7 @@ class CoulombMixtureFlow(Component):
                 self._coulomb,
             ):
                 copy_to_ghosts(array, self._ghost, self._twin)
+        return rate
 
     def _stage(self, a0, a1, dt, state_in, state_out, region, last, prepared):
         r0, r1, c0, c1 = region
@@ -780,20 +775,7 @@ class CoulombMixtureFlow(Component):
             return dt_max, 0
         ra, rb, ca, cb = self._grown(*region)
         self._geometry(ra, rb, ca, cb)
-        self._prepare_stage(self._thickness, self._u, self._v, r0, r1, c0, c1)
-        rate = max_wave_rate(
-            self._thickness,
-            self._u,
-            self._v,
-            self._static_gravity,
-            self._kinds,
-            self._dx,
-            self._dy,
-            r0,
-            r1,
-            c0,
-            c1,
-        )
+        rate = self._prepare_stage(self._thickness, self._u, self._v, r0, r1, c0, c1)
         dt = min(dt_max, self._cfl / rate) if rate > 0.0 else dt_max
 
         # Stage 1 writes U1 on the region; the ring around it is dry and at rest.
@@ -816,6 +798,7 @@ class CoulombMixtureFlow(Component):
         _, moved, clipped2, out2 = self._stage(
             0.5, 0.5, dt, state1, state0, region, last=True, prepared=False
         )
+        self._substeps += 1
         self._outflow += 0.5 * dt * (out1 + out2)
         self._pore_pressure_clips += int(clipped1 + clipped2)
         self._box = wet_bounding_box(self._thickness, self._kinds, r0, r1, c0, c1)

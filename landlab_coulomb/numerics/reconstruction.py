@@ -12,7 +12,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from . import CLOSED, OPEN
+from . import CLOSED, CORE, OPEN
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -143,7 +143,11 @@ def compute_slopes(
     floored at ``denominator_floor``. ``coulomb = (1 - lambda) tan(phi_bed)`` with
     ``lambda = p_bed / (rho g_0 H)`` clipped to [0, 1]: the effective-stress
     friction coefficient of (31a).
+
+    Returns the largest ``(|u| + a)/dx + (|v| + a)/dy`` over the core cells,
+    ``a = sqrt(g_0 H)``: a stable explicit step is ``cfl / rate``.
     """
+    rates = np.zeros(max(r1 - r0, 1))
     for r in prange(r0, r1):
         for c in range(c0, c1):
             kind = kinds[r, c]
@@ -211,25 +215,8 @@ def compute_slopes(
             if h > 0.0:
                 ratio = min(max(pore_pressure[r, c] / (density * g0 * h), 0.0), 1.0)
             coulomb[r, c] = (1.0 - ratio) * tan_bed_friction[r, c]
-
-
-@njit(cache=True, parallel=True, error_model="numpy")
-def max_wave_rate(thickness, u, v, static_gravity, kinds, dx, dy, r0, r1, c0, c1):
-    """Largest ``(|u| + a)/dx + (|v| + a)/dy`` over core cells, ``a = sqrt(g_0 H)``.
-
-    A stable explicit step is ``cfl / rate``.
-    """
-    rates = np.zeros(r1 - r0)
-    for r in prange(r0, r1):
-        best = 0.0
-        for c in range(c0, c1):
-            if kinds[r, c] != 0:
-                continue
-            h = thickness[r, c]
-            if h <= 0.0:
-                continue
-            a = math.sqrt(static_gravity[r, c] * h)
-            rate = (abs(u[r, c]) + a) / dx + (abs(v[r, c]) + a) / dy
-            best = max(best, rate)
-        rates[r - r0] = best
-    return rates.max() if rates.size else 0.0
+            if kind == CORE and h > 0.0:
+                a = math.sqrt(g0 * h)
+                rate = (abs(u[r, c]) + a) / dx + (abs(v[r, c]) + a) / dy
+                rates[r - r0] = max(rates[r - r0], rate)
+    return rates.max()

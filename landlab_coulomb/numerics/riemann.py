@@ -20,16 +20,17 @@ def einfeldt_speeds(h_left, u_left, h_right, u_right, gravity):
     >>> einfeldt_speeds(1.0, 0.0, 0.0, 0.0, 9.0)
     (-3.0, 6.0)
     """
-    a_left = math.sqrt(gravity * h_left)
-    a_right = math.sqrt(gravity * h_right)
+    root_gravity = math.sqrt(gravity)
+    root_left = math.sqrt(h_left)
+    root_right = math.sqrt(h_right)
+    a_left = root_gravity * root_left
+    a_right = root_gravity * root_right
     if h_left <= 0.0:
         return u_right - 2.0 * a_right, u_right + a_right
     if h_right <= 0.0:
         return u_left - a_left, u_left + 2.0 * a_left
-    root_left = math.sqrt(h_left)
-    root_right = math.sqrt(h_right)
     u_roe = (root_left * u_left + root_right * u_right) / (root_left + root_right)
-    a_roe = math.sqrt(0.5 * gravity * (h_left + h_right))
+    a_roe = root_gravity * math.sqrt(0.5 * (h_left + h_right))
     return min(u_left - a_left, u_roe - a_roe), max(u_right + a_right, u_roe + a_roe)
 
 
