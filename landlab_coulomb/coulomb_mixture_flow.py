@@ -47,9 +47,10 @@ class CoulombMixtureFlow(Component):
     ``3 v_f mu v / h`` resist motion; material stops exactly where friction holds
     it.
 
-    The basal pore pressure ``mass_flow__basal_pore_pressure`` moves with the
-    material as in (59) (without diffusion in this version). Earth pressure is
-    hydrostatic (``k = 1``).
+    The pore-pressure ratio ``lambda`` moves with the material, so a uniform
+    ``kappa`` stays ``kappa`` (this version has no pore-pressure diffusion), and
+    ``mass_flow__basal_pore_pressure`` reports ``lambda sigma_0``. Earth pressure
+    is hydrostatic (``k = 1``).
 
     Boundaries follow ``grid.status_at_node``: closed nodes are walls, open
     (fixed-value or fixed-gradient) nodes let mass out but not in, and looped nodes
@@ -273,34 +274,24 @@ class CoulombMixtureFlow(Component):
             fluid_viscosity, "fluid_viscosity", "[0, inf)", lambda x: x >= 0
         )
         self._fluid_volume_fraction = _checked_number(
-            fluid_volume_fraction,
-            "fluid_volume_fraction",
-            "[0, 1]",
-            lambda x: 0 <= x <= 1,
+            fluid_volume_fraction, "fluid_volume_fraction", "[0, 1]", _unit_interval
         )
         self._diffusivity = _checked_number(
             hydraulic_diffusivity, "hydraulic_diffusivity", "[0, inf)", lambda x: x >= 0
         )
         self._kappa = _checked_number(
-            pore_pressure_ratio, "pore_pressure_ratio", "[0, 1]", lambda x: 0 <= x <= 1
+            pore_pressure_ratio, "pore_pressure_ratio", "[0, 1]", _unit_interval
         )
         self._g = _checked_number(g, "g", "(0, inf)", lambda x: x > 0)
         self._cfl = _checked_number(cfl, "cfl", "(0, 1)", lambda x: 0 < x < 1)
         self._dry_thickness = _checked_number(
             dry_thickness, "dry_thickness", "[0, inf)", lambda x: x >= 0
         )
-        if earth_pressure not in _EARTH_PRESSURE:
-            raise ValueError(
-                f"earth_pressure: must be one of {_EARTH_PRESSURE}, "
-                f"not {earth_pressure!r}"
-            )
-        if pore_pressure_diffusion not in _DIFFUSION_METHODS:
-            raise ValueError(
-                f"pore_pressure_diffusion: must be one of {_DIFFUSION_METHODS}, "
-                f"not {pore_pressure_diffusion!r}"
-            )
-        if order not in (1, 2):
-            raise ValueError(f"order: must be 1 or 2, not {order!r}")
+        _check_choice(earth_pressure, "earth_pressure", _EARTH_PRESSURE)
+        _check_choice(
+            pore_pressure_diffusion, "pore_pressure_diffusion", _DIFFUSION_METHODS
+        )
+        _check_choice(order, "order", (1, 2))
         if earth_pressure == "coulomb":
             raise NotImplementedError(
                 "earth_pressure='coulomb' (k_act/pass from (24)/(25)) is not "
@@ -322,12 +313,6 @@ class CoulombMixtureFlow(Component):
         self._pore_pressure_diffusion = pore_pressure_diffusion
 
         self._allocate()
-        self._ghost, self._twin = looped_twins(self._kinds)
-        self._looped = self._ghost.size > 0
-        if self._looped:
-            self._bed = np.empty(self._shape)
-        else:
-            self._bed = grid.at_node["topographic__elevation"].reshape(self._shape)
         self._time = 0.0
         self._outflow = 0.0
         self._is_at_rest = False
@@ -336,35 +321,19 @@ class CoulombMixtureFlow(Component):
         self._substeps = 0
 
         self._validate_fields()
-        self._sync_from_fields()
-        sigma0 = self._static_normal_stress()
-        core = self._kinds == CORE
-        if "mass_flow__basal_pore_pressure" in grid.at_node:
-            excess = self._pressure[core] - sigma0[core]
-            if np.any(excess > 1e-9 * np.maximum(sigma0[core], 1.0)):
-                raise ValueError(
-                    "mass_flow__basal_pore_pressure: must be in [0, sigma_0] on core "
-                    "nodes, sigma_0 being the static basal normal stress rho g_0 H "
-                    "(lambda <= 1)"
-                )
+        self._bind_fields()
+        self._read_pore_pressure(validate=True)
 
         # Validation is complete: from here on the grid may be changed.
         self.initialize_output_fields()
-        for name in (
-            "mass_flow__x_velocity",
-            "mass_flow__y_velocity",
-            "mass_flow__basal_pore_pressure",
-        ):
+        for name in ("mass_flow__x_velocity", "mass_flow__y_velocity"):
             if name not in grid.at_node:
                 grid.add_zeros(name, at="node", units=self._info[name]["units"])
-                if name == "mass_flow__basal_pore_pressure" and self._kappa > 0.0:
-                    p = grid.at_node[name].reshape(self._shape)
-                    p[core] = self._kappa * sigma0[core]
-        self._max_thickness = grid.at_node["mass_flow__max_thickness"].reshape(
-            self._shape
-        )
-        self._max_speed = grid.at_node["mass_flow__max_speed"].reshape(self._shape)
-        self._sync_from_fields()
+        if "mass_flow__basal_pore_pressure" not in grid.at_node:
+            grid.add_zeros("mass_flow__basal_pore_pressure", at="node", units="Pa")
+        self._bind_fields()
+        nrows, ncols = self._shape
+        self._write_pore_pressure((0, nrows, 0, ncols))
 
     # -- public API -------------------------------------------------------------
 
@@ -395,7 +364,7 @@ class CoulombMixtureFlow(Component):
 
     @property
     def pore_pressure_clip_count(self):
-        """How often a pore pressure was clipped to [0, sigma_0] since creation."""
+        """How often the pore-pressure ratio was clipped to [0, 1] since creation."""
         return self._pore_pressure_clips
 
     @property
@@ -414,11 +383,11 @@ class CoulombMixtureFlow(Component):
         Returns ``inf`` when nothing is wet.
         """
         self._sync_from_fields()
-        r0, r1, c0, c1 = self._region()
-        if r1 <= r0:
+        region = self._region()
+        if region[1] <= region[0]:
             return math.inf
-        self._geometry(*self._grown(r0, r1, c0, c1))
-        rate = self._prepare_stage(self._thickness, self._u, self._v, r0, r1, c0, c1)
+        self._geometry(self._grown(region))
+        rate = self._prepare_stage(self._state0, region)
         return self._cfl / rate if rate > 0.0 else math.inf
 
     def run_one_step(self, dt):
@@ -468,9 +437,11 @@ class CoulombMixtureFlow(Component):
             "mass_flow__basal_pore_pressure",
         ):
             at_node[name][core] = 0.0
+        self._ratio.reshape(-1)[core] = 0.0
+        self._written_pressure.reshape(-1)[core] = 0.0
         self._is_at_rest = False
 
-    # -- internals --------------------------------------------------------------
+    # -- state ------------------------------------------------------------------
 
     def _validate_fields(self):
         """Check the input fields; raise ValueError before anything is changed."""
@@ -501,25 +472,26 @@ class CoulombMixtureFlow(Component):
 
     def _allocate(self):
         shape = self._shape
-        self._u1 = np.zeros(shape)
-        self._v1 = np.zeros(shape)
-        self._h1 = np.zeros(shape)
-        self._slope_h = np.zeros((2, *shape))
-        self._slope_eta = np.zeros((2, *shape))
-        self._slope_u = np.zeros((2, *shape))
-        self._slope_v = np.zeros((2, *shape))
+        self._ghost, self._twin = looped_twins(self._kinds)
+        self._looped = self._ghost.size > 0
+        if self._looped:
+            self._bed = np.empty(shape)
+        else:
+            self._bed = self._grid.at_node["topographic__elevation"].reshape(shape)
+        # Bed gradient (2), Hessian (3) and cos(theta).
+        self._geom = tuple(np.zeros(shape) for _ in range(5)) + (np.ones(shape),)
+        self._slope_h, self._slope_eta, self._slope_u, self._slope_v = (
+            np.zeros((2, *shape)) for _ in range(4)
+        )
         self._static_gravity = np.full(shape, self._g)
         self._coulomb = np.zeros(shape)
         self._factor = np.ones(shape)
-        self._bed_dx = np.zeros(shape)
-        self._bed_dy = np.zeros(shape)
-        self._bed_dxx = np.zeros(shape)
-        self._bed_dyy = np.zeros(shape)
-        self._bed_dxy = np.zeros(shape)
-        self._cos_theta = np.ones(shape)
-        self._faces = [
-            tuple(np.zeros(shape) for _ in range(4)) for _direction in range(2)
-        ]
+        self._faces = [tuple(np.zeros(shape) for _ in range(4)) for _ in range(2)]
+        self._h1, self._u1, self._v1 = (np.zeros(shape) for _ in range(3))
+        # The pore-pressure ratio lambda is the transported scalar: a uniform
+        # kappa stays kappa wherever the material goes.
+        self._ratio = np.zeros((1, *shape))
+        self._written_pressure = np.zeros(shape)
         self._set_scalar_count(0)
         self._box = (0, 0, 0, 0)
 
@@ -530,38 +502,102 @@ class CoulombMixtureFlow(Component):
         self._slope_s = np.zeros((2, count, *shape))
         self._face_scalars = [np.zeros((count, *shape)) for _ in range(2)]
 
+    def _bind_fields(self):
+        """2-D views of the grid's fields (zeros for optional ones not there yet)."""
+        at_node = self._grid.at_node
+        views = []
+        for name in (
+            "mass_flow__thickness",
+            "mass_flow__x_velocity",
+            "mass_flow__y_velocity",
+        ):
+            field = at_node[name] if name in at_node else np.zeros(self._shape)
+            views.append(field.reshape(self._shape))
+        self._thickness, self._u, self._v = views
+        if "mass_flow__max_thickness" in at_node:
+            self._max_thickness = at_node["mass_flow__max_thickness"].reshape(
+                self._shape
+            )
+            self._max_speed = at_node["mass_flow__max_speed"].reshape(self._shape)
+
+    @property
+    def _state0(self):
+        return self._thickness, self._u, self._v, self._ratio[: self._nscalars]
+
+    def _read_pore_pressure(self, validate=False):
+        """lambda = p_bed / sigma_0 from the field, or kappa where there is none."""
+        at_node = self._grid.at_node
+        core = self._kinds == CORE
+        ratio = self._ratio[0]
+        ratio[:] = 0.0
+        if "mass_flow__basal_pore_pressure" not in at_node:
+            ratio[core] = self._kappa
+        else:
+            pressure = at_node["mass_flow__basal_pore_pressure"].reshape(self._shape)
+            sigma0 = self._static_normal_stress()
+            wet = core & (sigma0 > 0.0)
+            if validate:
+                limit = sigma0 * (1.0 + 1e-9) + 1e-9
+                if np.any(pressure[core] > limit[core]):
+                    raise ValueError(
+                        "mass_flow__basal_pore_pressure: must be in [0, sigma_0] on "
+                        "core nodes, sigma_0 = rho g_0 H being the static basal "
+                        "normal stress (lambda <= 1)"
+                    )
+            ratio[wet] = np.minimum(pressure[wet] / sigma0[wet], 1.0)
+        self._set_scalar_count(1 if np.any(ratio > 0.0) else 0)
+
+    def _write_pore_pressure(self, box):
+        """p_bed = lambda sigma_0 on the box (rows r0:r1, columns c0:c1)."""
+        r0, r1, c0, c1 = box
+        if r1 <= r0:
+            return
+        window = (slice(r0, r1), slice(c0, c1))
+        pressure = self._grid.at_node["mass_flow__basal_pore_pressure"].reshape(
+            self._shape
+        )
+        if self._nscalars:
+            self._geometry(box)
+            self._prepare_stage(self._state0, box)
+            sigma0 = self._density * self._static_gravity * self._thickness
+            pressure[window] = np.where(
+                self._kinds[window] == CORE, (self._ratio[0] * sigma0)[window], 0.0
+            )
+        else:
+            pressure[window][self._kinds[window] == CORE] = 0.0
+        self._written_pressure[window] = pressure[window]
+
     def _sync_from_fields(self):
         """Re-read the grid's fields: users may change them between calls."""
-        at_node = self._grid.at_node
-        shape = self._shape
-        self._thickness = at_node["mass_flow__thickness"].reshape(shape)
-        for attribute, name in (
-            ("_u", "mass_flow__x_velocity"),
-            ("_v", "mass_flow__y_velocity"),
-        ):
-            if name in at_node:
-                setattr(self, attribute, at_node[name].reshape(shape))
-            else:
-                setattr(self, attribute, np.zeros(shape))
-        if "mass_flow__basal_pore_pressure" in at_node:
-            self._pressure = at_node["mass_flow__basal_pore_pressure"].reshape(shape)
-        else:
-            self._pressure = np.zeros(shape)
-        # Pore pressure is transported only where a scene has any (DESIGN 3).
-        transported = 1 if np.any(self._pressure > 0.0) else 0
-        if transported != self._nscalars:
-            self._set_scalar_count(transported)
-        self._scalars = self._pressure.reshape(1, *shape)[: self._nscalars]
+        self._bind_fields()
+        pressure = self._grid.at_node["mass_flow__basal_pore_pressure"].reshape(
+            self._shape
+        )
+        if not np.array_equal(pressure, self._written_pressure):
+            self._read_pore_pressure()
+            self._written_pressure[:] = pressure
         if self._looped:
-            self._bed[:] = at_node["topographic__elevation"].reshape(shape)
-            for array in (self._bed, self._thickness, self._u, self._v, self._pressure):
+            self._bed[:] = self._grid.at_node["topographic__elevation"].reshape(
+                self._shape
+            )
+            for array in (self._bed, *self._state0[:3], self._ratio[0]):
                 copy_to_ghosts(array, self._ghost, self._twin)
-        nrows, ncols = shape
+        nrows, ncols = self._shape
         self._box = wet_bounding_box(self._thickness, self._kinds, 0, nrows, 0, ncols)
 
+    def _static_normal_stress(self):
+        """sigma_0 = rho g_0 H on every node (Pa), from the current fields."""
+        nrows, ncols = self._shape
+        box = (0, nrows, 0, ncols)
+        self._geometry(box)
+        self._prepare_stage((self._thickness, self._u, self._v, self._ratio[:0]), box)
+        return self._density * self._static_gravity * self._thickness
+
+    # -- numerics ---------------------------------------------------------------
+
     def _region(self):
-        """Cells updated this sub-step: the wet box plus a margin (whole grid if
-        looped)."""
+        """Cells updated this sub-step: the wet box plus a margin (the whole grid
+        if looped)."""
         r0, r1, c0, c1 = self._box
         if r1 <= r0:
             return 0, 0, 0, 0
@@ -575,239 +611,112 @@ class CoulombMixtureFlow(Component):
             min(c1 + _MARGIN, ncols),
         )
 
-    def _static_normal_stress(self):
-        """sigma_0 = rho g_0 H on every node (Pa), from the current fields."""
-        nrows, ncols = self._shape
-        self._geometry(0, nrows, 0, ncols)
-        self._prepare_stage(self._thickness, self._u, self._v, 0, nrows, 0, ncols)
-        return self._density * self._static_gravity * self._thickness
-
-    def _geometry(self, r0, r1, c0, c1):
-        bed_geometry(
-            self._bed,
-            self._kinds,
-            self._dx,
-            self._dy,
-            r0,
-            r1,
-            c0,
-            c1,
-            self._bed_dx,
-            self._bed_dy,
-            self._bed_dxx,
-            self._bed_dyy,
-            self._bed_dxy,
-            self._cos_theta,
-        )
-
-    def _grown(self, r0, r1, c0, c1):
+    def _grown(self, box):
+        r0, r1, c0, c1 = box
         nrows, ncols = self._shape
         return max(r0 - 1, 0), min(r1 + 1, nrows), max(c0 - 1, 0), min(c1 + 1, ncols)
 
-    def _prepare_stage(self, thickness, u, v, r0, r1, c0, c1, scalars=None):
-        """Bed geometry, slopes, g_0 and Coulomb coefficients on the region + 1."""
-        ra, rb, ca, cb = self._grown(r0, r1, c0, c1)
-        if scalars is None:
-            scalars = self._scalars
-        pressure = scalars[0] if self._nscalars else self._pressure
+    def _geometry(self, box):
+        bed_geometry(self._bed, self._kinds, self._dx, self._dy, *box, *self._geom)
+
+    def _prepare_stage(self, state, region):
+        """Slopes, g_0 and Coulomb coefficients on the region + 1; returns the
+        largest CFL rate of ``state``."""
+        thickness, u, v, scalars = state
+        ratio = scalars[0] if scalars.shape[0] else self._ratio[0]
+        bed_dx, bed_dy = self._geom[:2]
         rate = compute_slopes(
-            thickness,
-            u,
-            v,
-            scalars,
-            pressure,
-            self._bed,
-            self._kinds,
-            self._bed_dx,
-            self._bed_dy,
-            self._tan_bed_friction,
-            self._density,
-            self._g,
-            DENOMINATOR_FLOOR,
-            self._dry_thickness,
-            self._dx,
-            self._dy,
-            ra,
-            rb,
-            ca,
-            cb,
-            self._slope_h,
-            self._slope_eta,
-            self._slope_u,
-            self._slope_v,
-            self._slope_s,
-            self._static_gravity,
+            thickness, u, v, scalars, ratio, self._bed, self._kinds, bed_dx, bed_dy,
+            self._tan_bed_friction, self._g, DENOMINATOR_FLOOR, self._dry_thickness,
+            self._dx, self._dy, *self._grown(region), self._slope_h, self._slope_eta,
+            self._slope_u, self._slope_v, self._slope_s, self._static_gravity,
             self._coulomb,
-        )
+        )  # fmt: skip
         if self._looped:
             for array in (
-                *self._slope_h,
-                *self._slope_eta,
-                *self._slope_u,
-                *self._slope_v,
-                *self._slope_s.reshape(-1, *self._shape),
-                self._static_gravity,
+                *self._slope_h, *self._slope_eta, *self._slope_u, *self._slope_v,
+                *self._slope_s.reshape(-1, *self._shape), self._static_gravity,
                 self._coulomb,
-            ):
+            ):  # fmt: skip
                 copy_to_ghosts(array, self._ghost, self._twin)
         return rate
 
-    def _stage(self, a0, a1, dt, state_in, state_out, region, last, prepared):
+    def _stage(self, a0, a1, dt, state_in, state_out, region, last):
+        """One SSP-RK2 stage; ``_prepare_stage(state_in, region)`` must have run."""
         r0, r1, c0, c1 = region
         h_in, u_in, v_in, s_in = state_in
-        if not prepared:
-            self._prepare_stage(h_in, u_in, v_in, r0, r1, c0, c1, scalars=s_in)
         for direction, spacing in ((0, self._dx), (1, self._dy)):
-            mass, left, right, tangential = self._faces[direction]
-            lo_r = r0 - direction
-            lo_c = c0 - (1 - direction)
             face_fluxes(
-                direction,
-                self._order,
-                h_in,
-                u_in,
-                v_in,
-                s_in,
-                self._bed,
-                self._kinds,
-                self._slope_h,
-                self._slope_eta,
-                self._slope_u,
-                self._slope_v,
-                self._slope_s,
-                self._static_gravity,
-                self._coulomb,
-                self._dry_thickness,
-                spacing,
-                max(lo_r, 0),
-                r1,
-                max(lo_c, 0),
-                c1,
-                mass,
-                left,
-                right,
-                tangential,
+                direction, self._order, h_in, u_in, v_in, s_in, self._bed,
+                self._kinds, self._slope_h, self._slope_eta, self._slope_u,
+                self._slope_v, self._slope_s, self._static_gravity, self._coulomb,
+                self._dry_thickness, spacing, max(r0 - direction, 0), r1,
+                max(c0 - 1 + direction, 0), c1, *self._faces[direction],
                 self._face_scalars[direction],
-            )
-        (mx, lx, rx, tx), (my, ly, ry, ty) = self._faces
+            )  # fmt: skip
+        mass_x, mass_y = self._faces[0][0], self._faces[1][0]
         draining_factors(
-            h_in,
-            self._kinds,
-            mx,
-            my,
-            dt,
-            self._dx,
-            self._dy,
-            r0,
-            r1,
-            c0,
-            c1,
+            h_in, self._kinds, mass_x, mass_y, dt, self._dx, self._dy, *region,
             self._factor,
-        )
+        )  # fmt: skip
         if self._looped:
             copy_to_ghosts(self._factor, self._ghost, self._twin)
-        h_out, u_out, v_out, s_out = state_out
         drag = 3.0 * self._fluid_volume_fraction * self._fluid_viscosity / self._density
         result = stage_update(
-            a0,
-            a1,
-            dt,
-            self._order,
-            self._curvature,
-            self._thickness,
-            self._u,
-            self._v,
-            self._scalars,
-            h_in,
-            u_in,
-            v_in,
-            s_in,
-            h_out,
-            u_out,
-            v_out,
-            s_out,
-            self._kinds,
-            self._factor,
-            mx,
-            lx,
-            rx,
-            tx,
-            self._face_scalars[0],
-            my,
-            ly,
-            ry,
-            ty,
-            self._face_scalars[1],
-            self._slope_h,
-            self._slope_eta,
-            self._static_gravity,
-            self._coulomb,
-            self._bed_dx,
-            self._bed_dy,
-            self._bed_dxx,
-            self._bed_dyy,
-            self._bed_dxy,
-            self._cos_theta,
-            drag,
-            self._density,
-            self._g,
-            self._dry_thickness,
-            self._dx,
-            self._dy,
-            r0,
-            r1,
-            c0,
-            c1,
-            last,
-            self._max_thickness,
-            self._max_speed,
-        )
+            a0, a1, dt, self._order, self._curvature, *self._state0, *state_in,
+            *state_out, self._kinds, self._factor, *self._faces[0],
+            self._face_scalars[0], *self._faces[1], self._face_scalars[1],
+            self._slope_h, self._slope_eta, self._static_gravity, self._coulomb,
+            *self._geom, drag, self._g, self._dry_thickness, self._dx, self._dy,
+            *region, last, self._max_thickness, self._max_speed,
+        )  # fmt: skip
         if self._looped:
-            for array in (h_out, u_out, v_out, *s_out):
+            for array in (*state_out[:3], *state_out[3]):
                 copy_to_ghosts(array, self._ghost, self._twin)
         return result
 
     def _substep(self, dt_max):
-        """One SSP-RK2 step; returns ``(dt_taken, moved)`` or ``(0, None)`` if dry."""
+        """One SSP-RK2 step of at most ``dt_max``; returns ``(dt, moved)``."""
         region = self._region()
-        r0, r1, c0, c1 = region
-        if r1 <= r0:
+        if region[1] <= region[0]:
             return dt_max, 0
-        ra, rb, ca, cb = self._grown(*region)
-        self._geometry(ra, rb, ca, cb)
-        rate = self._prepare_stage(self._thickness, self._u, self._v, r0, r1, c0, c1)
+        grown = self._grown(region)
+        self._geometry(grown)
+        state0 = self._state0
+        rate = self._prepare_stage(state0, region)
         dt = min(dt_max, self._cfl / rate) if rate > 0.0 else dt_max
 
         # Stage 1 writes U1 on the region; the ring around it is dry and at rest.
-        window = (slice(ra, rb), slice(ca, cb))
-        self._h1[window] = self._thickness[window]
-        self._u1[window] = self._u[window]
-        self._v1[window] = self._v[window]
-        self._s1[(slice(None), *window)] = self._scalars[(slice(None), *window)]
-        state0 = (self._thickness, self._u, self._v, self._scalars)
+        ra, rb, ca, cb = grown
         state1 = (self._h1, self._u1, self._v1, self._s1)
+        for target, source in zip(state1, state0, strict=True):
+            target[..., ra:rb, ca:cb] = source[..., ra:rb, ca:cb]
         while True:
             rate1, _, clipped1, out1 = self._stage(
-                0.0, 1.0, dt, state0, state1, region, last=False, prepared=True
+                0.0, 1.0, dt, state0, state1, region, last=False
             )
             if rate1 * dt <= 1.0:
                 break
             # The stage broke CFL 1 (a release from rest accelerates fast): redo.
             self._redone_steps += 1
             dt = self._cfl / rate1
+        self._prepare_stage(state1, region)
         _, moved, clipped2, out2 = self._stage(
-            0.5, 0.5, dt, state1, state0, region, last=True, prepared=False
+            0.5, 0.5, dt, state1, state0, region, last=True
         )
         self._substeps += 1
         self._outflow += 0.5 * dt * (out1 + out2)
         self._pore_pressure_clips += int(clipped1 + clipped2)
-        self._box = wet_bounding_box(self._thickness, self._kinds, r0, r1, c0, c1)
+        self._box = wet_bounding_box(self._thickness, self._kinds, *region)
         return dt, moved
 
     def _advance(self, duration, stop_at_rest):
         self._sync_from_fields()
+        touched = self._region()
         elapsed = 0.0
         while elapsed < duration:
+            region = self._region()
+            touched = _union(touched, region)
             remaining = duration - elapsed
             dt, moved = self._substep(remaining)
             if remaining - dt <= 1e-12 * duration:
@@ -817,7 +726,26 @@ class CoulombMixtureFlow(Component):
             self._is_at_rest = moved == 0
             if stop_at_rest and self._is_at_rest:
                 break
+        self._write_pore_pressure(touched)
         return elapsed
+
+
+def _union(a, b):
+    """Bounding box of two (r0, r1, c0, c1) boxes; empty boxes are ignored."""
+    if a[1] <= a[0]:
+        return b
+    if b[1] <= b[0]:
+        return a
+    return min(a[0], b[0]), max(a[1], b[1]), min(a[2], b[2]), max(a[3], b[3])
+
+
+def _unit_interval(x):
+    return 0.0 <= x <= 1.0
+
+
+def _check_choice(value, name, choices):
+    if value not in choices:
+        raise ValueError(f"{name}: must be one of {choices}, not {value!r}")
 
 
 def _checked_number(value, name, allowed, is_allowed):

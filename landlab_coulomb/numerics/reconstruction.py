@@ -112,13 +112,12 @@ def compute_slopes(
     u,
     v,
     scalars,
-    pore_pressure,
+    pore_pressure_ratio,
     bed,
     kinds,
     bed_dx,
     bed_dy,
     tan_bed_friction,
-    density,
     gravity,
     denominator_floor,
     dry_thickness,
@@ -140,9 +139,9 @@ def compute_slopes(
 
     ``g_0 = g / (1 + grad(b) . grad(eta))`` is the static basal normal stress per
     unit mass and vertical thickness (DESIGN section 2), with its denominator
-    floored at ``denominator_floor``. ``coulomb = (1 - lambda) tan(phi_bed)`` with
-    ``lambda = p_bed / (rho g_0 H)`` clipped to [0, 1]: the effective-stress
-    friction coefficient of (31a).
+    floored at ``denominator_floor``. ``coulomb = (1 - lambda) tan(phi_bed)``, with
+    the pore-pressure ratio ``lambda = p_bed / sigma_0`` in [0, 1], is the
+    effective-stress friction coefficient of (31a).
 
     Returns the largest ``(|u| + a)/dx + (|v| + a)/dy`` over the core cells,
     ``a = sqrt(g_0 H)``: a stable explicit step is ``cfl / rate``.
@@ -211,9 +210,7 @@ def compute_slopes(
             denominator = max(1.0 + (tilt_x + tilt_y), denominator_floor)
             g0 = gravity / denominator
             static_gravity[r, c] = g0
-            ratio = 0.0
-            if h > 0.0:
-                ratio = min(max(pore_pressure[r, c] / (density * g0 * h), 0.0), 1.0)
+            ratio = min(max(pore_pressure_ratio[r, c], 0.0), 1.0)
             coulomb[r, c] = (1.0 - ratio) * tan_bed_friction[r, c]
             if kind == CORE and h > 0.0:
                 a = math.sqrt(g0 * h)

@@ -83,7 +83,6 @@ def stage_update(
     bed_dxy,
     cos_theta,
     drag_coefficient,
-    density,
     gravity,
     dry_thickness,
     dx,
@@ -99,8 +98,8 @@ def stage_update(
     """One stage on the core cells of ``[r0, r1) x [c0, c1)``.
 
     ``out_*`` may alias ``base_*`` (each cell reads only its own base values).
-    ``drag_coefficient`` is ``3 v_f mu / rho`` (m2/s). The pore-pressure scalar,
-    if present as ``scalars[0]``, is clipped to ``[0, sigma_0]``.
+    ``drag_coefficient`` is ``3 v_f mu / rho`` (m2/s). The first passive scalar,
+    if any, is the pore-pressure ratio and is clipped to [0, 1].
 
     Returns
     -------
@@ -215,12 +214,12 @@ def stage_update(
                 )
                 value = total / h_out if h_out > 0.0 else 0.0
                 if k == 0:
-                    limit = density * g0 * h_out
+                    # The pore-pressure ratio: liquefaction limit 1, atmospheric 0.
                     if value < 0.0:
                         value = 0.0
                         clipped_row[i] += 1
-                    elif value > limit:
-                        value = limit
+                    elif value > 1.0:
+                        value = 1.0
                         clipped_row[i] += 1
                 out_s[k, r, c] = value
 

@@ -1,0 +1,187 @@
+"""Throughput of CoulombMixtureFlow: cell-updates per second and cost-follows-flow.
+
+Measures, with the full scheme (no simplification):
+
+1. cell-updates/s (wet cells x full SSP-RK2 steps / wall time) on a fully wet
+   512 x 512 scene, at order 1 and order 2, with 1 and 2 numba threads;
+2. the wall-time ratio of one small slide on a 2048 x 2048 DEM against the same
+   slide on a 256 x 256 DEM.
+
+Only ``run_one_step`` is timed: grid construction and JIT compilation are done
+before. Every figure is the median of several repeats, and the configurations
+being compared are interleaved in one run, because these machines are shared and
+noisy. Writes ``benchmarks/results/throughput.json`` and ``throughput.png``.
+
+Run: ``python benchmarks/throughput.py [--quick]``.
+"""
+
+import argparse
+import json
+import platform
+import statistics
+import time
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numba  # noqa: E402
+import numpy as np  # noqa: E402
+from landlab import RasterModelGrid  # noqa: E402
+
+from landlab_coulomb import CoulombMixtureFlow  # noqa: E402
+
+RESULTS = Path(__file__).resolve().parent / "results"
+
+
+def wet_scene(n):
+    """A fully wet n x n scene: a tilted, wavy bed under a 1-1.5 m layer."""
+    grid = RasterModelGrid((n, n), xy_spacing=1.0)
+    x, y = grid.x_of_node, grid.y_of_node
+    bed = 0.05 * x + 2.0 * np.sin(x / 20.0) * np.cos(y / 15.0)
+    centre = 0.5 * (n - 1)
+    bump = np.exp(-((x - centre) ** 2 + (y - centre) ** 2) / (0.03 * n * n))
+    grid.add_field("topographic__elevation", bed, at="node")
+    grid.add_field("mass_flow__thickness", 1.0 + 0.5 * bump, at="node")
+    grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
+    return grid
+
+
+def slide_scene(n, spacing=2.0):
+    """The same small slide (a 30 m radius cap on a 25 degree slope) on an n x n DEM.
+
+    The slide is placed at the same position relative to the DEM's upper-left
+    corner whatever n is, so the wet region is identical.
+    """
+    grid = RasterModelGrid((n, n), xy_spacing=spacing)
+    x = grid.x_of_node
+    y = grid.y_of_node
+    top = (n - 1) * spacing
+    bed = -np.tan(np.radians(25.0)) * x + 0.002 * (top - y) ** 1.0
+    r = np.hypot(x - 120.0, y - (top - 120.0))
+    thickness = np.where(r < 30.0, 4.0 * (1.0 - (r / 30.0) ** 2), 0.0)
+    grid.add_field("topographic__elevation", bed, at="node")
+    grid.add_field("mass_flow__thickness", thickness, at="node")
+    return grid
+
+
+def time_steps(flow, steps):
+    """Wall time of `steps` calls of run_one_step with the component's own step."""
+    dt = flow.calc_time_step()
+    start = time.perf_counter()
+    for _ in range(steps):
+        flow.run_one_step(0.999 * dt)
+    return time.perf_counter() - start
+
+
+def measure_throughput(n, repeats, steps):
+    """Median cell-updates/s per (order, threads), configurations interleaved."""
+    flows = {}
+    for order in (1, 2):
+        grid = wet_scene(n)
+        flow = CoulombMixtureFlow(
+            grid, bed_friction_angle=5.0, earth_pressure="hydrostatic", order=order
+        )
+        flow.run_one_step(0.05)  # compile and leave the release transient
+        flows[order] = (grid, flow)
+    samples = {(o, t): [] for o in (1, 2) for t in (1, 2)}
+    for _ in range(repeats):
+        for (order, threads), values in samples.items():
+            numba.set_num_threads(threads)
+            grid, flow = flows[order]
+            wet = int(np.count_nonzero(grid.at_node["mass_flow__thickness"][grid.core_nodes] > 0))
+            before = flow.substep_count
+            wall = time_steps(flow, steps)
+            values.append(wet * (flow.substep_count - before) / wall)
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    return {
+        f"order{o}_threads{t}": {
+            "median_cell_updates_per_s": statistics.median(v),
+            "samples": v,
+        }
+        for (o, t), v in samples.items()
+    }
+
+
+def measure_dem_ratio(small, large, repeats, duration):
+    """Median wall time of the same slide for `duration` s on two DEM sizes."""
+    walls = {small: [], large: []}
+    for _ in range(repeats):
+        for n in (small, large):
+            grid = slide_scene(n)
+            flow = CoulombMixtureFlow(
+                grid, bed_friction_angle=20.0, earth_pressure="hydrostatic"
+            )
+            flow.run_one_step(1e-3)  # compile outside the timing
+            start = time.perf_counter()
+            flow.run_one_step(duration)
+            walls[n].append(time.perf_counter() - start)
+    medians = {n: statistics.median(w) for n, w in walls.items()}
+    return {
+        "small_dem": small,
+        "large_dem": large,
+        "simulated_seconds": duration,
+        "median_wall_s": {str(n): m for n, m in medians.items()},
+        "samples_wall_s": {str(n): w for n, w in walls.items()},
+        "ratio_large_over_small": medians[large] / medians[small],
+    }
+
+
+def plot(results, path):
+    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 4))
+    labels = list(results["throughput"])
+    values = [results["throughput"][k]["median_cell_updates_per_s"] / 1e6 for k in labels]
+    left.bar(labels, values, color=["#8da0cb", "#66c2a5", "#8da0cb", "#66c2a5"])
+    left.axhline(4.0, color="k", ls="--", lw=1, label="target, order 2, 1 thread")
+    left.axhspan(1.0, 1.7, color="tab:red", alpha=0.15, label="D-Claw order 2 (1 thread)")
+    left.set_ylabel("M cell-updates / s (median)")
+    left.set_title(f"Fully wet {results['grid']}x{results['grid']} scene")
+    left.tick_params(axis="x", rotation=30)
+    left.legend(fontsize=8)
+    dem = results["dem_ratio"]
+    sizes = [dem["small_dem"], dem["large_dem"]]
+    walls = [dem["median_wall_s"][str(n)] for n in sizes]
+    right.bar([f"{n}x{n}" for n in sizes], walls, color="#fc8d62")
+    right.set_ylabel("wall time of the same slide (s, median)")
+    right.set_title(f"Cost follows the flow: ratio {dem['ratio_large_over_small']:.2f}")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="small sizes, few repeats")
+    args = parser.parse_args(argv)
+    if args.quick:
+        n, repeats, steps, small, large, duration = 128, 3, 3, 128, 512, 2.0
+    else:
+        n, repeats, steps, small, large, duration = 512, 5, 10, 256, 2048, 10.0
+    results = {
+        "machine": platform.platform(),
+        "processor": platform.processor(),
+        "numba_threads_available": numba.config.NUMBA_NUM_THREADS,
+        "grid": n,
+        "throughput": measure_throughput(n, repeats, steps),
+        "dem_ratio": measure_dem_ratio(small, large, repeats, duration),
+    }
+    t = results["throughput"]
+    results["two_over_one_thread_order2"] = (
+        t["order2_threads2"]["median_cell_updates_per_s"]
+        / t["order2_threads1"]["median_cell_updates_per_s"]
+    )
+    RESULTS.mkdir(exist_ok=True)
+    suffix = "_quick" if args.quick else ""
+    (RESULTS / f"throughput{suffix}.json").write_text(json.dumps(results, indent=2))
+    plot(results, RESULTS / f"throughput{suffix}.png")
+    for key, value in t.items():
+        print(f"{key}: {value['median_cell_updates_per_s'] / 1e6:.2f} M cell-updates/s")
+    print(f"2 threads / 1 thread (order 2): {results['two_over_one_thread_order2']:.2f}")
+    print(
+        f"DEM {large}^2 / {small}^2 wall-time ratio: "
+        f"{results['dem_ratio']['ratio_large_over_small']:.2f}"
+    )
+
+
+if __name__ == "__main__":
+    main()
