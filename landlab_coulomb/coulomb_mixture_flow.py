@@ -11,7 +11,9 @@ import math
 import numpy as np
 from landlab import Component, RasterModelGrid
 
+from .analytic import earth_pressure_coefficients
 from .numerics import CLOSED, CORE
+from .numerics.exchange import lateral_exchange
 from .numerics.fluxes import face_fluxes
 from .numerics.reconstruction import compute_slopes
 from .numerics.topology import (
@@ -21,14 +23,18 @@ from .numerics.topology import (
     node_kinds,
     wet_bounding_box,
 )
-from .numerics.update import draining_factors, stage_update
+from .numerics.update import draining_factors, project_stage, stage_update
 
 _EARTH_PRESSURE = ("coulomb", "hydrostatic")
 _DIFFUSION_METHODS = ("series", "first_term")
+_TRANSPORT_MODES = ("pressure", "ratio")
 
 # Floor of 1 + grad(b).grad(eta) in g_0 = g / (1 + grad(b).grad(eta)): g_0 <= 2 g.
 # The denominator nears zero only at a sharp tail on a steep plane (DESIGN 2).
 DENOMINATOR_FLOOR = 0.5
+
+# Fraction of the explicit diffusion limit 1 / (2 nu (1/dx^2 + 1/dy^2)) used.
+_VISCOUS_SAFETY = 0.9
 
 # Cells rebuilt around the wet region each sub-step: two RK stages move mass at
 # most one cell each.
@@ -241,8 +247,9 @@ class CoulombMixtureFlow(Component):
         fluid_volume_fraction=0.4,
         hydraulic_diffusivity=0.0,
         pore_pressure_ratio=0.0,
-        earth_pressure="hydrostatic",
+        earth_pressure="coulomb",
         pore_pressure_diffusion="series",
+        pore_pressure_transport="pressure",
         curvature=True,
         lateral_viscous_stress=True,
         order=2,
@@ -292,25 +299,29 @@ class CoulombMixtureFlow(Component):
             pore_pressure_diffusion, "pore_pressure_diffusion", _DIFFUSION_METHODS
         )
         _check_choice(order, "order", (1, 2))
-        if earth_pressure == "coulomb":
-            raise NotImplementedError(
-                "earth_pressure='coulomb' (k_act/pass from (24)/(25)) is not "
-                "available yet; use earth_pressure='hydrostatic'"
-            )
-        if self._diffusivity > 0.0:
-            raise NotImplementedError(
-                "hydraulic_diffusivity > 0 (pore-pressure diffusion, (63)) is not "
-                "available yet; use hydraulic_diffusivity=0"
-            )
-        if self._fluid_viscosity > 0.0 and lateral_viscous_stress:
-            raise NotImplementedError(
-                "fluid_viscosity > 0 with lateral viscous stresses is not available "
-                "yet; pass lateral_viscous_stress=False to keep only basal drag"
-            )
+        _check_choice(
+            pore_pressure_transport, "pore_pressure_transport", _TRANSPORT_MODES
+        )
         self._order = int(order)
         self._curvature = bool(curvature)
         self._earth_pressure = earth_pressure
-        self._pore_pressure_diffusion = pore_pressure_diffusion
+        self._pressure_mode = pore_pressure_transport == "pressure"
+        self._first_term = pore_pressure_diffusion == "first_term"
+        # The explicit sign switch of k is unstable; only the stability study
+        # (benchmarks/earth_pressure_stability.py) turns it on.
+        self._explicit_switch = False
+        self._drag_coefficient = (
+            3.0 * self._fluid_volume_fraction * self._fluid_viscosity / self._density
+        )
+        viscous = lateral_viscous_stress and self._fluid_volume_fraction > 0.0
+        self._viscosity = (
+            self._fluid_volume_fraction * self._fluid_viscosity / self._density
+            if viscous
+            else 0.0
+        )
+        self._set_earth_pressure_coefficients(
+            bed_friction_angle, internal_friction_angle
+        )
 
         self._allocate()
         self._time = 0.0
@@ -387,8 +398,7 @@ class CoulombMixtureFlow(Component):
         if region[1] <= region[0]:
             return math.inf
         self._geometry(self._grown(region))
-        rate = self._prepare_stage(self._state0, region)
-        return self._cfl / rate if rate > 0.0 else math.inf
+        return self._stable_step(self._prepare_stage(self._state0, region))
 
     def run_one_step(self, dt):
         """Advance the flow by ``dt`` seconds, sub-stepping internally.
@@ -437,11 +447,34 @@ class CoulombMixtureFlow(Component):
             "mass_flow__basal_pore_pressure",
         ):
             at_node[name][core] = 0.0
-        self._ratio.reshape(-1)[core] = 0.0
+        for plane in self._scalars_all:
+            plane.reshape(-1)[core] = 0.0
         self._written_pressure.reshape(-1)[core] = 0.0
         self._is_at_rest = False
 
     # -- state ------------------------------------------------------------------
+
+    def _set_earth_pressure_coefficients(
+        self, bed_friction_angle, internal_friction_angle
+    ):
+        """k_act/pass from (24), or (25) where phi_bed >= phi_int, per node."""
+        shape = self._shape
+        phi_int = np.broadcast_to(
+            np.asarray(internal_friction_angle, dtype=float),
+            (self._grid.number_of_nodes,),
+        ).reshape(shape)
+        self._sin_internal_friction = np.sin(np.radians(phi_int))
+        if self._earth_pressure == "coulomb":
+            phi_bed = np.broadcast_to(
+                np.asarray(bed_friction_angle, dtype=float),
+                (self._grid.number_of_nodes,),
+            ).reshape(shape)
+            k_act, k_pass = earth_pressure_coefficients(phi_int, phi_bed)
+            self._k_active = np.ascontiguousarray(k_act, dtype=float)
+            self._k_passive = np.ascontiguousarray(k_pass, dtype=float)
+        else:
+            self._k_active = np.ones(shape)
+            self._k_passive = np.ones(shape)
 
     def _validate_fields(self):
         """Check the input fields; raise ValueError before anything is changed."""
@@ -480,17 +513,17 @@ class CoulombMixtureFlow(Component):
             self._bed = self._grid.at_node["topographic__elevation"].reshape(shape)
         # Bed gradient (2), Hessian (3) and cos(theta).
         self._geom = tuple(np.zeros(shape) for _ in range(5)) + (np.ones(shape),)
-        self._slope_h, self._slope_eta, self._slope_u, self._slope_v = (
-            np.zeros((2, *shape)) for _ in range(4)
-        )
+        self._slopes = tuple(np.zeros((2, *shape)) for _ in range(4))
         self._static_gravity = np.full(shape, self._g)
+        self._ratio = np.zeros(shape)
         self._coulomb = np.zeros(shape)
         self._factor = np.ones(shape)
         self._faces = [tuple(np.zeros(shape) for _ in range(4)) for _ in range(2)]
+        self._impulses = [tuple(np.zeros(shape) for _ in range(2)) for _ in range(2)]
         self._h1, self._u1, self._v1 = (np.zeros(shape) for _ in range(3))
-        # The pore-pressure ratio lambda is the transported scalar: a uniform
-        # kappa stays kappa wherever the material goes.
-        self._ratio = np.zeros((1, *shape))
+        # Transported scalars: the undrained pore pressure (or ratio), and the
+        # drainage age when pore pressure diffuses.
+        self._scalars_all = np.zeros((2, *shape))
         self._written_pressure = np.zeros(shape)
         self._set_scalar_count(0)
         self._box = (0, 0, 0, 0)
@@ -522,20 +555,19 @@ class CoulombMixtureFlow(Component):
 
     @property
     def _state0(self):
-        return self._thickness, self._u, self._v, self._ratio[: self._nscalars]
+        return self._thickness, self._u, self._v, self._scalars_all[: self._nscalars]
 
     def _read_pore_pressure(self, validate=False):
-        """lambda = p_bed / sigma_0 from the field, or kappa where there is none."""
+        """Undrained scalar from the field (age 0), or kappa where there is none."""
         at_node = self._grid.at_node
         core = self._kinds == CORE
-        ratio = self._ratio[0]
-        ratio[:] = 0.0
+        self._scalars_all[:] = 0.0
         if "mass_flow__basal_pore_pressure" not in at_node:
-            ratio[core] = self._kappa
+            ratio = np.where(core, self._kappa, 0.0)
+            sigma0 = self._static_normal_stress() if self._pressure_mode else None
         else:
             pressure = at_node["mass_flow__basal_pore_pressure"].reshape(self._shape)
             sigma0 = self._static_normal_stress()
-            wet = core & (sigma0 > 0.0)
             if validate:
                 limit = sigma0 * (1.0 + 1e-9) + 1e-9
                 if np.any(pressure[core] > limit[core]):
@@ -544,8 +576,14 @@ class CoulombMixtureFlow(Component):
                         "core nodes, sigma_0 = rho g_0 H being the static basal "
                         "normal stress (lambda <= 1)"
                     )
+            wet = core & (sigma0 > 0.0)
+            ratio = np.zeros(self._shape)
             ratio[wet] = np.minimum(pressure[wet] / sigma0[wet], 1.0)
-        self._set_scalar_count(1 if np.any(ratio > 0.0) else 0)
+        self._scalars_all[0] = ratio * sigma0 if self._pressure_mode else ratio
+        if not np.any(ratio > 0.0):
+            self._set_scalar_count(0)
+        else:
+            self._set_scalar_count(2 if self._diffusivity > 0.0 else 1)
 
     def _write_pore_pressure(self, box):
         """p_bed = lambda sigma_0 on the box (rows r0:r1, columns c0:c1)."""
@@ -561,7 +599,7 @@ class CoulombMixtureFlow(Component):
             self._prepare_stage(self._state0, box)
             sigma0 = self._density * self._static_gravity * self._thickness
             pressure[window] = np.where(
-                self._kinds[window] == CORE, (self._ratio[0] * sigma0)[window], 0.0
+                self._kinds[window] == CORE, (self._ratio * sigma0)[window], 0.0
             )
         else:
             pressure[window][self._kinds[window] == CORE] = 0.0
@@ -580,7 +618,7 @@ class CoulombMixtureFlow(Component):
             self._bed[:] = self._grid.at_node["topographic__elevation"].reshape(
                 self._shape
             )
-            for array in (self._bed, *self._state0[:3], self._ratio[0]):
+            for array in (self._bed, *self._state0[:3], *self._scalars_all):
                 copy_to_ghosts(array, self._ghost, self._twin)
         nrows, ncols = self._shape
         self._box = wet_bounding_box(self._thickness, self._kinds, 0, nrows, 0, ncols)
@@ -590,7 +628,8 @@ class CoulombMixtureFlow(Component):
         nrows, ncols = self._shape
         box = (0, nrows, 0, ncols)
         self._geometry(box)
-        self._prepare_stage((self._thickness, self._u, self._v, self._ratio[:0]), box)
+        state = (self._thickness, self._u, self._v, self._scalars_all[:0])
+        self._prepare_stage(state, box)
         return self._density * self._static_gravity * self._thickness
 
     # -- numerics ---------------------------------------------------------------
@@ -617,63 +656,91 @@ class CoulombMixtureFlow(Component):
         return max(r0 - 1, 0), min(r1 + 1, nrows), max(c0 - 1, 0), min(c1 + 1, ncols)
 
     def _geometry(self, box):
-        bed_geometry(self._bed, self._kinds, self._dx, self._dy, *box, *self._geom)
+        bed_geometry(self._bed, self._kinds, self._dx, self._dy, box, self._geom)
+
+    def _copy_to_ghosts(self, *arrays):
+        if self._looped:
+            for array in arrays:
+                for plane in array.reshape(-1, *self._shape):
+                    copy_to_ghosts(plane, self._ghost, self._twin)
 
     def _prepare_stage(self, state, region):
-        """Slopes, g_0 and Coulomb coefficients on the region + 1; returns the
-        largest CFL rate of ``state``."""
-        thickness, u, v, scalars = state
-        ratio = scalars[0] if scalars.shape[0] else self._ratio[0]
-        bed_dx, bed_dy = self._geom[:2]
+        """Slopes, g_0, lambda and Coulomb coefficients on the region + 1; returns
+        the largest CFL rate of ``state``."""
         rate = compute_slopes(
-            thickness, u, v, scalars, ratio, self._bed, self._kinds, bed_dx, bed_dy,
-            self._tan_bed_friction, self._g, DENOMINATOR_FLOOR, self._dry_thickness,
-            self._dx, self._dy, *self._grown(region), self._slope_h, self._slope_eta,
-            self._slope_u, self._slope_v, self._slope_s, self._static_gravity,
+            state, self._bed, self._kinds, self._geom[0], self._geom[1],
+            self._tan_bed_friction, self._k_passive, self._pressure_mode,
+            self._density, self._first_term, self._g, DENOMINATOR_FLOOR,
+            self._dry_thickness, self._dx, self._dy, self._grown(region),
+            *self._slopes, self._slope_s, self._static_gravity, self._ratio,
             self._coulomb,
         )  # fmt: skip
-        if self._looped:
-            for array in (
-                *self._slope_h, *self._slope_eta, *self._slope_u, *self._slope_v,
-                *self._slope_s.reshape(-1, *self._shape), self._static_gravity,
-                self._coulomb,
-            ):  # fmt: skip
-                copy_to_ghosts(array, self._ghost, self._twin)
+        self._copy_to_ghosts(
+            *self._slopes, self._slope_s, self._static_gravity, self._ratio,
+            self._coulomb,
+        )  # fmt: skip
         return rate
+
+    def _face_ranges(self, region):
+        """Face regions per direction: faces on the high side of the region's cells
+        and on its low boundary."""
+        r0, r1, c0, c1 = region
+        return (r0, r1, max(c0 - 1, 0), c1), (max(r0 - 1, 0), r1, c0, c1)
 
     def _stage(self, a0, a1, dt, state_in, state_out, region, last):
         """One SSP-RK2 stage; ``_prepare_stage(state_in, region)`` must have run."""
-        r0, r1, c0, c1 = region
-        h_in, u_in, v_in, s_in = state_in
+        face_regions = self._face_ranges(region)
         for direction, spacing in ((0, self._dx), (1, self._dy)):
             face_fluxes(
-                direction, self._order, h_in, u_in, v_in, s_in, self._bed,
-                self._kinds, self._slope_h, self._slope_eta, self._slope_u,
-                self._slope_v, self._slope_s, self._static_gravity, self._coulomb,
-                self._dry_thickness, spacing, max(r0 - direction, 0), r1,
-                max(c0 - 1 + direction, 0), c1, *self._faces[direction],
-                self._face_scalars[direction],
+                direction, self._order, state_in, self._bed, self._kinds,
+                self._slopes, self._slope_s, self._static_gravity, self._coulomb,
+                self._dry_thickness, spacing, face_regions[direction],
+                self._faces[direction], self._face_scalars[direction],
             )  # fmt: skip
-        mass_x, mass_y = self._faces[0][0], self._faces[1][0]
         draining_factors(
-            h_in, self._kinds, mass_x, mass_y, dt, self._dx, self._dy, *region,
-            self._factor,
+            state_in[0], self._kinds, self._faces[0][0], self._faces[1][0], dt,
+            self._dx, self._dy, region, self._factor,
         )  # fmt: skip
-        if self._looped:
-            copy_to_ghosts(self._factor, self._ghost, self._twin)
-        drag = 3.0 * self._fluid_volume_fraction * self._fluid_viscosity / self._density
-        result = stage_update(
-            a0, a1, dt, self._order, self._curvature, *self._state0, *state_in,
-            *state_out, self._kinds, self._factor, *self._faces[0],
-            self._face_scalars[0], *self._faces[1], self._face_scalars[1],
-            self._slope_h, self._slope_eta, self._static_gravity, self._coulomb,
-            *self._geom, drag, self._g, self._dry_thickness, self._dx, self._dy,
-            *region, last, self._max_thickness, self._max_speed,
+        self._copy_to_ghosts(self._factor)
+        exchange = self._earth_pressure == "coulomb"
+        rate, moved, clipped, outflow = stage_update(
+            a0, a1, dt, self._order, self._curvature, not exchange, last,
+            self._state0, state_in, state_out, self._kinds, self._factor,
+            self._faces[0], self._face_scalars[0], self._faces[1],
+            self._face_scalars[1], self._slopes[0], self._slopes[1],
+            self._static_gravity, self._coulomb, self._k_passive, self._geom,
+            self._drag_coefficient, self._viscosity, self._pressure_mode,
+            self._density, self._diffusivity, self._g, self._dry_thickness,
+            self._dx, self._dy, region, self._max_thickness, self._max_speed,
         )  # fmt: skip
-        if self._looped:
-            for array in (*state_out[:3], *state_out[3]):
-                copy_to_ghosts(array, self._ghost, self._twin)
-        return result
+        self._copy_to_ghosts(*state_out)
+        if exchange:
+            for direction, spacing in ((0, self._dx), (1, self._dy)):
+                lateral_exchange(
+                    direction, a1 * dt, self._explicit_switch, *state_out[:3],
+                    *state_in[1:3], self._ratio, self._static_gravity,
+                    self._k_active, self._k_passive, self._sin_internal_friction,
+                    self._kinds, self._dry_thickness, spacing,
+                    *face_regions[direction], *self._impulses[direction],
+                )  # fmt: skip
+            rate, moving = project_stage(
+                a1 * dt, self._curvature, last, state_in, state_out, self._kinds,
+                self._impulses[0], self._impulses[1], self._static_gravity,
+                self._coulomb, self._k_passive, self._geom, self._drag_coefficient,
+                self._g, self._dry_thickness, self._dx, self._dy, region,
+                self._max_thickness, self._max_speed,
+            )  # fmt: skip
+            moved += moving
+            self._copy_to_ghosts(*state_out[1:3])
+        return rate, moved, clipped, outflow
+
+    def _stable_step(self, rate):
+        """The CFL step for ``rate``, and the explicit lateral-viscosity limit."""
+        dt = self._cfl / rate if rate > 0.0 else math.inf
+        if self._viscosity > 0.0:
+            diffusion = 2.0 * self._viscosity * (self._dx**-2 + self._dy**-2)
+            dt = min(dt, _VISCOUS_SAFETY / diffusion)
+        return dt
 
     def _substep(self, dt_max):
         """One SSP-RK2 step of at most ``dt_max``; returns ``(dt, moved)``."""
@@ -683,8 +750,7 @@ class CoulombMixtureFlow(Component):
         grown = self._grown(region)
         self._geometry(grown)
         state0 = self._state0
-        rate = self._prepare_stage(state0, region)
-        dt = min(dt_max, self._cfl / rate) if rate > 0.0 else dt_max
+        dt = min(dt_max, self._stable_step(self._prepare_stage(state0, region)))
 
         # Stage 1 writes U1 on the region; the ring around it is dry and at rest.
         ra, rb, ca, cb = grown
@@ -699,7 +765,7 @@ class CoulombMixtureFlow(Component):
                 break
             # The stage broke CFL 1 (a release from rest accelerates fast): redo.
             self._redone_steps += 1
-            dt = self._cfl / rate1
+            dt = min(dt, self._cfl / rate1)
         self._prepare_stage(state1, region)
         _, moved, clipped2, out2 = self._stage(
             0.5, 0.5, dt, state1, state0, region, last=True
@@ -715,8 +781,7 @@ class CoulombMixtureFlow(Component):
         touched = self._region()
         elapsed = 0.0
         while elapsed < duration:
-            region = self._region()
-            touched = _union(touched, region)
+            touched = _union(touched, self._region())
             remaining = duration - elapsed
             dt, moved = self._substep(remaining)
             if remaining - dt <= 1e-12 * duration:

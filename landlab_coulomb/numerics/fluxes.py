@@ -36,38 +36,21 @@ def _clear(face_mass, face_left, face_right, face_tangential, face_scalar, r, c)
 
 @njit(cache=True, parallel=True, error_model="numpy")
 def face_fluxes(
-    direction,
-    order,
-    thickness,
-    u,
-    v,
-    scalars,
-    bed,
-    kinds,
-    slope_h,
-    slope_eta,
-    slope_u,
-    slope_v,
-    slope_s,
-    static_gravity,
-    coulomb,
-    dry_thickness,
-    spacing,
-    r0,
-    r1,
-    c0,
-    c1,
-    face_mass,
-    face_left,
-    face_right,
-    face_tangential,
-    face_scalar,
-):
-    """Fluxes through the faces on the high side of cells ``[r0, r1) x [c0, c1)``.
+    direction, order, state, bed, kinds, slopes, slope_s, static_gravity, coulomb,
+    dry_thickness, spacing, region, faces, face_scalar,
+):  # fmt: skip
+    """Fluxes through the faces on the high side of the region's cells.
+
+    ``state`` is ``(H, u, v, scalars)``, ``slopes`` ``(H, eta, u, v)`` slopes,
+    ``faces`` the output ``(mass, momentum_left, momentum_right, tangential)``.
 
     ``spacing`` is the cell size normal to the faces, used to turn a cell's
     Coulomb capacity into a flux for the static-face rule.
     """
+    thickness, u, v, scalars = state
+    slope_h, slope_eta, slope_u, slope_v = slopes
+    face_mass, face_left, face_right, face_tangential = faces
+    r0, r1, c0, c1 = region
     dr = direction
     dc = 1 - direction
     half = 0.5 if order == 2 else 0.0

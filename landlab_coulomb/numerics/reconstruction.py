@@ -13,6 +13,7 @@ import numpy as np
 from numba import njit, prange
 
 from . import CLOSED, CORE, OPEN
+from .pore_pressure import ratio_at_age
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -106,36 +107,35 @@ def _slopes_one_cell(
         )
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def pore_pressure_ratio(
+    scalars, r, c, thickness, g0, pressure_mode, density, first_term
+):
+    """lambda = p_bed / sigma_0 in [0, 1] from the transported scalars.
+
+    ``scalars[0]`` is the undrained pore pressure (``pressure_mode``) or ratio;
+    ``scalars[1]``, if present, the drainage age of :mod:`.pore_pressure`.
+    """
+    ns = scalars.shape[0]
+    if ns == 0:
+        return 0.0
+    ratio = scalars[0, r, c]
+    if pressure_mode:
+        h = thickness[r, c]
+        ratio = ratio / (density * g0 * h) if h > 0.0 else 0.0
+    if ns > 1:
+        ratio *= ratio_at_age(scalars[1, r, c], first_term)
+    return min(max(ratio, 0.0), 1.0)
+
+
 @njit(cache=True, parallel=True, error_model="numpy")
 def compute_slopes(
-    thickness,
-    u,
-    v,
-    scalars,
-    pore_pressure_ratio,
-    bed,
-    kinds,
-    bed_dx,
-    bed_dy,
-    tan_bed_friction,
-    gravity,
-    denominator_floor,
-    dry_thickness,
-    dx,
-    dy,
-    r0,
-    r1,
-    c0,
-    c1,
-    slope_h,
-    slope_eta,
-    slope_u,
-    slope_v,
-    slope_s,
-    static_gravity,
-    coulomb,
-):
-    """Limited slopes, the static gravity ``g_0`` and the Coulomb coefficient.
+    state, bed, kinds, bed_dx, bed_dy, tan_bed_friction, k_passive, pressure_mode,
+    density, first_term, gravity, denominator_floor, dry_thickness, dx, dy, region,
+    slope_h, slope_eta, slope_u, slope_v, slope_s, static_gravity, ratio, coulomb,
+):  # fmt: skip
+    """Limited slopes, the static gravity ``g_0``, ``lambda`` and the Coulomb
+    coefficient on the region.
 
     ``g_0 = g / (1 + grad(b) . grad(eta))`` is the static basal normal stress per
     unit mass and vertical thickness (DESIGN section 2), with its denominator
@@ -144,8 +144,10 @@ def compute_slopes(
     effective-stress friction coefficient of (31a).
 
     Returns the largest ``(|u| + a)/dx + (|v| + a)/dy`` over the core cells,
-    ``a = sqrt(g_0 H)``: a stable explicit step is ``cfl / rate``.
+    ``a = sqrt(k_pass g_0 H)``: a stable explicit step is ``cfl / rate``.
     """
+    thickness, u, v, scalars = state
+    r0, r1, c0, c1 = region
     rates = np.zeros(max(r1 - r0, 1))
     for r in prange(r0, r1):
         for c in range(c0, c1):
@@ -159,46 +161,15 @@ def compute_slopes(
                     for k in range(scalars.shape[0]):
                         slope_s[d, k, r, c] = 0.0
                 static_gravity[r, c] = gravity
+                ratio[r, c] = 0.0
                 coulomb[r, c] = 0.0
                 continue
-            _slopes_one_cell(
-                r,
-                c,
-                0,
-                1,
-                0,
-                thickness,
-                u,
-                v,
-                scalars,
-                bed,
-                kinds,
-                dry_thickness,
-                slope_h,
-                slope_eta,
-                slope_u,
-                slope_v,
-                slope_s,
-            )
-            _slopes_one_cell(
-                r,
-                c,
-                1,
-                0,
-                1,
-                thickness,
-                u,
-                v,
-                scalars,
-                bed,
-                kinds,
-                dry_thickness,
-                slope_h,
-                slope_eta,
-                slope_u,
-                slope_v,
-                slope_s,
-            )
+            for direction in range(2):
+                _slopes_one_cell(
+                    r, c, direction, 1 - direction, direction, thickness, u, v,
+                    scalars, bed, kinds, dry_thickness, slope_h, slope_eta, slope_u,
+                    slope_v, slope_s,
+                )  # fmt: skip
             h = thickness[r, c]
             if h > dry_thickness:
                 tilt_x = bed_dx[r, c] * slope_eta[0, r, c] / dx
@@ -210,10 +181,13 @@ def compute_slopes(
             denominator = max(1.0 + (tilt_x + tilt_y), denominator_floor)
             g0 = gravity / denominator
             static_gravity[r, c] = g0
-            ratio = min(max(pore_pressure_ratio[r, c], 0.0), 1.0)
-            coulomb[r, c] = (1.0 - ratio) * tan_bed_friction[r, c]
+            lam = pore_pressure_ratio(
+                scalars, r, c, thickness, g0, pressure_mode, density, first_term
+            )
+            ratio[r, c] = lam
+            coulomb[r, c] = (1.0 - lam) * tan_bed_friction[r, c]
             if kind == CORE and h > 0.0:
-                a = math.sqrt(g0 * h)
+                a = math.sqrt(k_passive[r, c] * g0 * h)
                 rate = (abs(u[r, c]) + a) / dx + (abs(v[r, c]) + a) / dy
                 rates[r - r0] = max(rates[r - r0], rate)
     return rates.max()

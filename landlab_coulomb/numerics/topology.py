@@ -98,27 +98,15 @@ def _derivative(bed, kinds, r, c, dr, dc, spacing):
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def bed_geometry(
-    bed,
-    kinds,
-    dx,
-    dy,
-    r0,
-    r1,
-    c0,
-    c1,
-    bed_dx,
-    bed_dy,
-    bed_dxx,
-    bed_dyy,
-    bed_dxy,
-    cos_theta,
-):
+def bed_geometry(bed, kinds, dx, dy, region, geom):
     """Bed gradient, Hessian and ``cos(theta) = (1 + |grad b|^2)^(-1/2)`` at nodes.
 
     Centred differences; one-sided beside a closed node (closed nodes often hold
     NODATA elevations, so they are never read), zero if both sides are closed.
+    ``geom`` receives ``(b_x, b_y, b_xx, b_yy, b_xy, cos_theta)``.
     """
+    r0, r1, c0, c1 = region
+    bed_dx, bed_dy, bed_dxx, bed_dyy, bed_dxy, cos_theta = geom
     for r in prange(r0, r1):
         for c in range(c0, c1):
             if kinds[r, c] == CLOSED:

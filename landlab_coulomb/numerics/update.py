@@ -2,7 +2,13 @@
 
 A stage forms ``U_out = a0 U_base + a1 (U_in - dt L(U_in))`` (SSP-RK2:
 ``(a0, a1) = (0, 1)`` then ``(1/2, 1/2)``) and then projects basal friction with
-``a1 dt`` (DESIGN section 3, "friction inside SSP-RK2").
+``a1 dt`` (DESIGN section 3, "friction inside SSP-RK2"). When inter-cell Coulomb
+stresses are on, the projection waits until :mod:`.exchange` has added them
+(``project_stage``).
+
+Arguments are grouped in tuples: a state is ``(H, u, v, scalars)``; faces are
+``(mass, momentum_left, momentum_right, tangential)``; the bed geometry is
+``(b_x, b_y, b_xx, b_yy, b_xy, cos_theta)``; a region is ``(r0, r1, c0, c1)``.
 """
 
 import math
@@ -10,20 +16,19 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from . import CORE, OPEN
+from . import CLOSED, CORE, GHOST, OPEN
 from .friction import coulomb_deceleration, project_velocity
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def draining_factors(
-    thickness, kinds, mass_x, mass_y, dt, dx, dy, r0, r1, c0, c1, factor
-):
+def draining_factors(thickness, kinds, mass_x, mass_y, dt, dx, dy, region, factor):
     """Scale of each cell's outgoing fluxes so that no cell is drained below zero.
 
     This is the draining-time limiter (Bollermann et al. 2013): conservative, and
     equal to 1 wherever the CFL condition alone keeps the thickness positive.
-    Cells outside ``[r0, r1) x [c0, c1)`` (and on a one-cell ring) get 1.
+    Cells outside the region (and on a one-cell ring around it) get 1.
     """
+    r0, r1, c0, c1 = region
     nrows, ncols = thickness.shape
     ra, rb = max(r0 - 1, 0), min(r1 + 1, nrows)
     ca, cb = max(c0 - 1, 0), min(c1 + 1, ncols)
@@ -41,74 +46,147 @@ def draining_factors(
                 factor[r, c] = h / out
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def _neighbour_velocity(u, thickness, kinds, r, c, rn, cn, own, dry_thickness):
+    """Velocity beside a cell for the lateral viscous stencil.
+
+    No-slip at closed walls (the mirror value), free slip at open boundaries and
+    at the flow margin (the cell's own value).
+    """
+    kind = kinds[rn, cn]
+    if kind == CLOSED:
+        return -own
+    if kind == OPEN or thickness[rn, cn] <= dry_thickness:
+        return own
+    return u[rn, cn]
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def lateral_viscous_acceleration(
+    u, thickness, kinds, geom, dry_thickness, dx, dy, r, c
+):
+    """``G^-1 : grad grad u`` (1/(m s)) at a cell: the along-bed Laplacian of (39).
+
+    ``G^-1 = I - cos^2(theta) grad(b) grad(b)^T`` is the inverse metric of the bed,
+    so the operator is exact on planes of any slope and azimuth (DESIGN section 2);
+    times ``v_f mu H / rho`` it is (39)'s ``v_f mu h lap(v)`` per unit horizontal
+    area.
+    """
+    own = u[r, c]
+    east = _neighbour_velocity(u, thickness, kinds, r, c, r, c + 1, own, dry_thickness)
+    west = _neighbour_velocity(u, thickness, kinds, r, c, r, c - 1, own, dry_thickness)
+    north = _neighbour_velocity(u, thickness, kinds, r, c, r + 1, c, own, dry_thickness)
+    south = _neighbour_velocity(u, thickness, kinds, r, c, r - 1, c, own, dry_thickness)
+    u_xx = (east - 2.0 * own + west) / (dx * dx)
+    u_yy = (north - 2.0 * own + south) / (dy * dy)
+    bed_dx, bed_dy, _, _, _, cos_theta = geom
+    bx = bed_dx[r, c]
+    by = bed_dy[r, c]
+    c2 = cos_theta[r, c] ** 2
+    u_xy = 0.0
+    if bx * by != 0.0:
+        wet = True
+        for rn, cn in ((r + 1, c + 1), (r + 1, c - 1), (r - 1, c + 1), (r - 1, c - 1)):
+            kind = kinds[rn, cn]
+            if (
+                not (kind == CORE or kind == GHOST)
+                or thickness[rn, cn] <= dry_thickness
+            ):
+                wet = False
+        if wet:
+            u_xy = (
+                (u[r + 1, c + 1] - u[r + 1, c - 1])
+                - (u[r - 1, c + 1] - u[r - 1, c - 1])
+            ) / (4.0 * dx * dy)
+    return (
+        (1.0 - c2 * bx * bx) * u_xx
+        + (1.0 - c2 * by * by) * u_yy
+        - 2.0 * c2 * bx * by * u_xy
+    )
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _finish_cell(
+    r, c, h_out, u_star, v_star, dt_project, in_u, in_v, geom, coulomb, g0,
+    k_passive, drag_coefficient, curvature, gravity, dry_thickness, dx, dy,
+    update_maxima, max_thickness, max_speed, out_u, out_v,
+):  # fmt: skip
+    """Basal friction and drag by projection; returns (moving, CFL rate)."""
+    bed_dx, bed_dy, bed_dxx, bed_dyy, bed_dxy, cos_theta = geom
+    u_new = 0.0
+    v_new = 0.0
+    if h_out > dry_thickness:
+        curv = 0.0
+        if curvature:
+            ui = in_u[r, c]
+            vi = in_v[r, c]
+            curv = (
+                bed_dxx[r, c] * ui * ui
+                + 2.0 * bed_dxy[r, c] * ui * vi
+                + bed_dyy[r, c] * vi * vi
+            )
+        decel = coulomb_deceleration(
+            u_star, v_star, bed_dx[r, c], bed_dy[r, c], cos_theta[r, c],
+            coulomb[r, c], g0, curv, gravity,
+        )  # fmt: skip
+        h_normal = cos_theta[r, c] * h_out
+        drag = drag_coefficient / (h_normal * h_normal)
+        u_new, v_new = project_velocity(u_star, v_star, dt_project, decel, drag)
+    out_u[r, c] = u_new
+    out_v[r, c] = v_new
+    rate = 0.0
+    if h_out > 0.0:
+        a = math.sqrt(k_passive[r, c] * g0 * h_out)
+        rate = (abs(u_new) + a) / dx + (abs(v_new) + a) / dy
+    if update_maxima:
+        if h_out > max_thickness[r, c]:
+            max_thickness[r, c] = h_out
+        vertical = u_new * bed_dx[r, c] + v_new * bed_dy[r, c]
+        speed = math.sqrt(u_new * u_new + v_new * v_new + vertical * vertical)
+        if speed > max_speed[r, c]:
+            max_speed[r, c] = speed
+    moving = 1 if (u_new != 0.0 or v_new != 0.0) else 0
+    return moving, rate
+
+
 @njit(cache=True, parallel=True, error_model="numpy")
 def stage_update(
-    a0,
-    a1,
-    dt,
-    order,
-    curvature,
-    base_h,
-    base_u,
-    base_v,
-    base_s,
-    in_h,
-    in_u,
-    in_v,
-    in_s,
-    out_h,
-    out_u,
-    out_v,
-    out_s,
-    kinds,
-    factor,
-    mass_x,
-    left_x,
-    right_x,
-    tangential_x,
-    scalar_x,
-    mass_y,
-    left_y,
-    right_y,
-    tangential_y,
-    scalar_y,
-    slope_h,
-    slope_eta,
-    static_gravity,
-    coulomb,
-    bed_dx,
-    bed_dy,
-    bed_dxx,
-    bed_dyy,
-    bed_dxy,
-    cos_theta,
-    drag_coefficient,
-    gravity,
-    dry_thickness,
-    dx,
-    dy,
-    r0,
-    r1,
-    c0,
-    c1,
-    update_maxima,
-    max_thickness,
-    max_speed,
-):
-    """One stage on the core cells of ``[r0, r1) x [c0, c1)``.
+    a0, a1, dt, order, curvature, project, last,
+    base, state_in, state_out, kinds, factor,
+    faces_x, scalar_x, faces_y, scalar_y,
+    slope_h, slope_eta, static_gravity, coulomb, k_passive, geom,
+    drag_coefficient, viscosity, pressure_mode, density, diffusivity,
+    gravity, dry_thickness, dx, dy, region, max_thickness, max_speed,
+):  # fmt: skip
+    """One stage on the core cells of the region.
 
-    ``out_*`` may alias ``base_*`` (each cell reads only its own base values).
-    ``drag_coefficient`` is ``3 v_f mu / rho`` (m2/s). The first passive scalar,
-    if any, is the pore-pressure ratio and is clipped to [0, 1].
+    ``state_out`` may alias ``base`` (each cell reads only its own base values).
+    ``drag_coefficient`` is ``3 v_f mu / rho`` and ``viscosity`` ``v_f mu / rho``
+    (m2/s; 0 skips the lateral viscous terms). The first passive scalar, if any,
+    is the undrained pore pressure (``pressure_mode``, clipped to
+    [0, sigma_0]) or pore-pressure ratio (clipped to [0, 1]); the second, if any,
+    is the drainage age ``D t / h^2`` of :mod:`.pore_pressure`, advanced by
+    ``D dt / h^2`` in the last stage.
+
+    With ``project=False`` the velocities written are those before basal
+    friction, for :func:`project_stage`.
 
     Returns
     -------
     tuple
         ``(rate, moved, clipped, outflow)``: the largest CFL rate of the output
-        (1/s), the number of cells whose thickness changed or whose velocity is
-        non-zero, the number of pore pressures clipped, and the outward mass flux
-        through open faces (m3/s, already scaled).
+        (1/s), the number of cells whose thickness changed or (when projected)
+        whose velocity is non-zero, the number of pore pressures clipped, and the
+        outward mass flux through open faces (m3/s, already scaled).
     """
+    base_h, base_u, base_v, base_s = base
+    in_h, in_u, in_v, in_s = state_in
+    out_h, out_u, out_v, out_s = state_out
+    mass_x, left_x, right_x, tangential_x = faces_x
+    mass_y, left_y, right_y, tangential_y = faces_y
+    bed_dx, bed_dy = geom[0], geom[1]
+    cos_theta = geom[5]
+    r0, r1, c0, c1 = region
     n = r1 - r0
     rate_row = np.zeros(n)
     moved_row = np.zeros(n, dtype=np.int64)
@@ -159,8 +237,18 @@ def stage_update(
             # so newly wetted front cells are driven as well as braked. At first
             # order the bed force of the mass already there is in the fluxes.
             weight = h_inner if order == 2 else h_inner - h_in
-            qx = h_in * in_u[r, c] - dt * (div_qx + g0 * weight * bed_sx)
-            qy = h_in * in_v[r, c] - dt * (div_qy + g0 * weight * bed_sy)
+            force_x = div_qx + g0 * weight * bed_sx
+            force_y = div_qy + g0 * weight * bed_sy
+            if viscosity > 0.0 and h_in > dry_thickness:
+                scale = viscosity * h_in
+                force_x -= scale * lateral_viscous_acceleration(
+                    in_u, in_h, kinds, geom, dry_thickness, dx, dy, r, c
+                )
+                force_y -= scale * lateral_viscous_acceleration(
+                    in_v, in_h, kinds, geom, dry_thickness, dx, dy, r, c
+                )
+            qx = h_in * in_u[r, c] - dt * force_x
+            qy = h_in * in_v[r, c] - dt * force_y
 
             h_base = base_h[r, c]
             h_out = a0 * h_base + a1 * h_inner
@@ -171,37 +259,8 @@ def stage_update(
                 # exact update non-negative.
                 h_out = 0.0
             out_h[r, c] = h_out
-
-            u_new = 0.0
-            v_new = 0.0
-            if h_out > dry_thickness:
-                u_star = qx / h_out
-                v_star = qy / h_out
-                curv = 0.0
-                if curvature:
-                    ui = in_u[r, c]
-                    vi = in_v[r, c]
-                    curv = (
-                        bed_dxx[r, c] * ui * ui
-                        + 2.0 * bed_dxy[r, c] * ui * vi
-                        + bed_dyy[r, c] * vi * vi
-                    )
-                decel = coulomb_deceleration(
-                    u_star,
-                    v_star,
-                    bed_dx[r, c],
-                    bed_dy[r, c],
-                    cos_theta[r, c],
-                    coulomb[r, c],
-                    g0,
-                    curv,
-                    gravity,
-                )
-                h_normal = cos_theta[r, c] * h_out
-                drag = drag_coefficient / (h_normal * h_normal)
-                u_new, v_new = project_velocity(u_star, v_star, a1 * dt, decel, drag)
-            out_u[r, c] = u_new
-            out_v[r, c] = v_new
+            if h_out != h_base:
+                moved_row[i] += 1
 
             for k in range(ns):
                 total = a0 * h_base * base_s[k, r, c] + a1 * (
@@ -214,27 +273,83 @@ def stage_update(
                 )
                 value = total / h_out if h_out > 0.0 else 0.0
                 if k == 0:
-                    # The pore-pressure ratio: liquefaction limit 1, atmospheric 0.
+                    # Atmospheric below, liquefaction (lambda = 1) above.
+                    limit = density * g0 * h_out if pressure_mode else 1.0
                     if value < 0.0:
                         value = 0.0
                         clipped_row[i] += 1
-                    elif value > 1.0:
-                        value = 1.0
+                    elif value > limit:
+                        value = limit
                         clipped_row[i] += 1
+                elif last and diffusivity > 0.0 and h_out > 0.0:
+                    # Bed-normal drainage (63), exact in time for this step.
+                    h_normal = cos_theta[r, c] * h_out
+                    value += diffusivity * dt / (h_normal * h_normal)
                 out_s[k, r, c] = value
 
-            if h_out != h_base or u_new != 0.0 or v_new != 0.0:
-                moved_row[i] += 1
-            if h_out > 0.0:
-                a = math.sqrt(g0 * h_out)
-                rate_row[i] = max(
-                    rate_row[i], (abs(u_new) + a) / dx + (abs(v_new) + a) / dy
+            u_star = qx / h_out if h_out > dry_thickness else 0.0
+            v_star = qy / h_out if h_out > dry_thickness else 0.0
+            if project:
+                moving, rate = _finish_cell(
+                    r, c, h_out, u_star, v_star, a1 * dt, in_u, in_v, geom,
+                    coulomb, g0, k_passive, drag_coefficient, curvature, gravity,
+                    dry_thickness, dx, dy, last, max_thickness, max_speed, out_u,
+                    out_v,
+                )  # fmt: skip
+                moved_row[i] += moving
+                rate_row[i] = max(rate_row[i], rate)
+            else:
+                out_u[r, c] = u_star
+                out_v[r, c] = v_star
+    rate = rate_row.max() if n > 0 else 0.0
+    return rate, moved_row.sum(), clipped_row.sum(), outflow_row.sum()
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def project_stage(
+    dt_project, curvature, last, state_in, state_out, kinds, impulses_x,
+    impulses_y, static_gravity, coulomb, k_passive, geom, drag_coefficient,
+    gravity, dry_thickness, dx, dy, region, max_thickness, max_speed,
+):  # fmt: skip
+    """Add the inter-cell impulses of :mod:`.exchange`, then project friction.
+
+    ``impulses_x``/``impulses_y`` are ``(normal, shear)`` per face (m2/s).
+    Returns ``(rate, moving)``.
+    """
+    _, in_u, in_v, _ = state_in
+    out_h, out_u, out_v, _ = state_out
+    normal_x, shear_x = impulses_x
+    normal_y, shear_y = impulses_y
+    r0, r1, c0, c1 = region
+    n = r1 - r0
+    rate_row = np.zeros(n)
+    moved_row = np.zeros(n, dtype=np.int64)
+    for r in prange(r0, r1):
+        i = r - r0
+        for c in range(c0, c1):
+            if kinds[r, c] != CORE:
+                continue
+            h = out_h[r, c]
+            u_star = out_u[r, c]
+            v_star = out_v[r, c]
+            if h > dry_thickness:
+                # Normal impulses leave the left (low) cell and enter the right;
+                # shear impulses enter the left and leave the right.
+                du = (normal_x[r, c - 1] - normal_x[r, c]) + (
+                    shear_y[r, c] - shear_y[r - 1, c]
                 )
-            if update_maxima:
-                if h_out > max_thickness[r, c]:
-                    max_thickness[r, c] = h_out
-                vertical = u_new * bed_dx[r, c] + v_new * bed_dy[r, c]
-                speed = math.sqrt(u_new * u_new + v_new * v_new + vertical * vertical)
-                if speed > max_speed[r, c]:
-                    max_speed[r, c] = speed
-    return rate_row.max(), moved_row.sum(), clipped_row.sum(), outflow_row.sum()
+                dv = (shear_x[r, c] - shear_x[r, c - 1]) + (
+                    normal_y[r - 1, c] - normal_y[r, c]
+                )
+                u_star += du / h
+                v_star += dv / h
+            moving, rate = _finish_cell(
+                r, c, h, u_star, v_star, dt_project, in_u, in_v, geom, coulomb,
+                static_gravity[r, c], k_passive, drag_coefficient, curvature,
+                gravity, dry_thickness, dx, dy, last, max_thickness, max_speed,
+                out_u, out_v,
+            )  # fmt: skip
+            moved_row[i] += moving
+            rate_row[i] = max(rate_row[i], rate)
+    rate = rate_row.max() if n > 0 else 0.0
+    return rate, moved_row.sum()
