@@ -15,6 +15,7 @@ from .analytic import earth_pressure_coefficients
 from .numerics import CLOSED, CORE
 from .numerics.exchange import lateral_exchange
 from .numerics.fluxes import face_fluxes
+from .numerics.friction import basal_drag_step
 from .numerics.reconstruction import compute_slopes
 from .numerics.topology import (
     bed_geometry,
@@ -521,6 +522,7 @@ class CoulombMixtureFlow(Component):
         self._faces = [tuple(np.zeros(shape) for _ in range(4)) for _ in range(2)]
         self._impulses = [tuple(np.zeros(shape) for _ in range(2)) for _ in range(2)]
         self._h1, self._u1, self._v1 = (np.zeros(shape) for _ in range(3))
+        self._old_velocity = (np.zeros(shape), np.zeros(shape))
         # Transported scalars: the undrained pore pressure (or ratio), and the
         # drainage age when pore pressure diffuses.
         self._scalars_all = np.zeros((2, *shape))
@@ -703,13 +705,15 @@ class CoulombMixtureFlow(Component):
         )  # fmt: skip
         self._copy_to_ghosts(self._factor)
         exchange = self._earth_pressure == "coulomb"
+        # With drag, the maxima are taken after the drag step.
+        maxima = last and self._drag_coefficient == 0.0
         rate, moved, clipped, outflow = stage_update(
-            a0, a1, dt, self._order, self._curvature, not exchange, last,
+            a0, a1, dt, self._order, self._curvature, not exchange, last, maxima,
             self._state0, state_in, state_out, self._kinds, self._factor,
             self._faces[0], self._face_scalars[0], self._faces[1],
             self._face_scalars[1], self._slopes[0], self._slopes[1],
             self._static_gravity, self._coulomb, self._k_passive, self._geom,
-            self._drag_coefficient, self._viscosity, self._pressure_mode,
+            self._viscosity, self._pressure_mode,
             self._density, self._diffusivity, self._g, self._dry_thickness,
             self._dx, self._dy, region, self._max_thickness, self._max_speed,
         )  # fmt: skip
@@ -724,10 +728,10 @@ class CoulombMixtureFlow(Component):
                     *face_regions[direction], *self._impulses[direction],
                 )  # fmt: skip
             rate, moving = project_stage(
-                a1 * dt, self._curvature, last, state_in, state_out, self._kinds,
+                a1 * dt, self._curvature, maxima, state_in, state_out, self._kinds,
                 self._impulses[0], self._impulses[1], self._static_gravity,
-                self._coulomb, self._k_passive, self._geom, self._drag_coefficient,
-                self._g, self._dry_thickness, self._dx, self._dy, region,
+                self._coulomb, self._k_passive, self._geom, self._g,
+                self._dry_thickness, self._dx, self._dy, region,
                 self._max_thickness, self._max_speed,
             )  # fmt: skip
             moved += moving
@@ -755,6 +759,10 @@ class CoulombMixtureFlow(Component):
         # Stage 1 writes U1 on the region; the ring around it is dry and at rest.
         ra, rb, ca, cb = grown
         state1 = (self._h1, self._u1, self._v1, self._s1)
+        drag = self._drag_coefficient > 0.0
+        if drag:
+            for old, new in zip(self._old_velocity, (self._u, self._v), strict=True):
+                old[ra:rb, ca:cb] = new[ra:rb, ca:cb]
         for target, source in zip(state1, state0, strict=True):
             target[..., ra:rb, ca:cb] = source[..., ra:rb, ca:cb]
         while True:
@@ -770,6 +778,13 @@ class CoulombMixtureFlow(Component):
         _, moved, clipped2, out2 = self._stage(
             0.5, 0.5, dt, state1, state0, region, last=True
         )
+        if drag:
+            basal_drag_step(
+                state0, *self._old_velocity, self._geom, self._kinds,
+                self._drag_coefficient, dt, self._dry_thickness, region,
+                self._max_thickness, self._max_speed,
+            )  # fmt: skip
+            self._copy_to_ghosts(self._u, self._v)
         self._substeps += 1
         self._outflow += 0.5 * dt * (out1 + out2)
         self._pore_pressure_clips += int(clipped1 + clipped2)

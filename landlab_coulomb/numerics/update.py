@@ -108,10 +108,10 @@ def lateral_viscous_acceleration(
 @njit(cache=True, inline="always", error_model="numpy")
 def _finish_cell(
     r, c, h_out, u_star, v_star, dt_project, in_u, in_v, geom, coulomb, g0,
-    k_passive, drag_coefficient, curvature, gravity, dry_thickness, dx, dy,
-    update_maxima, max_thickness, max_speed, out_u, out_v,
+    k_passive, curvature, gravity, dry_thickness, dx, dy, update_maxima,
+    max_thickness, max_speed, out_u, out_v,
 ):  # fmt: skip
-    """Basal friction and drag by projection; returns (moving, CFL rate)."""
+    """Basal Coulomb friction by projection; returns (moving, CFL rate)."""
     bed_dx, bed_dy, bed_dxx, bed_dyy, bed_dxy, cos_theta = geom
     u_new = 0.0
     v_new = 0.0
@@ -129,9 +129,7 @@ def _finish_cell(
             u_star, v_star, bed_dx[r, c], bed_dy[r, c], cos_theta[r, c],
             coulomb[r, c], g0, curv, gravity,
         )  # fmt: skip
-        h_normal = cos_theta[r, c] * h_out
-        drag = drag_coefficient / (h_normal * h_normal)
-        u_new, v_new = project_velocity(u_star, v_star, dt_project, decel, drag)
+        u_new, v_new = project_velocity(u_star, v_star, dt_project, decel)
     out_u[r, c] = u_new
     out_v[r, c] = v_new
     rate = 0.0
@@ -151,25 +149,26 @@ def _finish_cell(
 
 @njit(cache=True, parallel=True, error_model="numpy")
 def stage_update(
-    a0, a1, dt, order, curvature, project, last,
+    a0, a1, dt, order, curvature, project, last, update_maxima,
     base, state_in, state_out, kinds, factor,
     faces_x, scalar_x, faces_y, scalar_y,
     slope_h, slope_eta, static_gravity, coulomb, k_passive, geom,
-    drag_coefficient, viscosity, pressure_mode, density, diffusivity,
+    viscosity, pressure_mode, density, diffusivity,
     gravity, dry_thickness, dx, dy, region, max_thickness, max_speed,
 ):  # fmt: skip
     """One stage on the core cells of the region.
 
     ``state_out`` may alias ``base`` (each cell reads only its own base values).
-    ``drag_coefficient`` is ``3 v_f mu / rho`` and ``viscosity`` ``v_f mu / rho``
-    (m2/s; 0 skips the lateral viscous terms). The first passive scalar, if any,
-    is the undrained pore pressure (``pressure_mode``, clipped to
-    [0, sigma_0]) or pore-pressure ratio (clipped to [0, 1]); the second, if any,
+    ``viscosity`` is ``v_f mu / rho`` (m2/s; 0 skips the lateral viscous
+    terms). The first passive scalar, if any, is the undrained pore pressure
+    (``pressure_mode``, clipped to [0, sigma_0]) or pore-pressure ratio (clipped
+    to [0, 1]); the second, if any,
     is the drainage age ``D t / h^2`` of :mod:`.pore_pressure`, advanced by
     ``D dt / h^2`` in the last stage.
 
     With ``project=False`` the velocities written are those before basal
-    friction, for :func:`project_stage`.
+    friction, for :func:`project_stage`. ``update_maxima`` records the running
+    maxima of thickness and along-bed speed.
 
     Returns
     -------
@@ -292,9 +291,8 @@ def stage_update(
             if project:
                 moving, rate = _finish_cell(
                     r, c, h_out, u_star, v_star, a1 * dt, in_u, in_v, geom,
-                    coulomb, g0, k_passive, drag_coefficient, curvature, gravity,
-                    dry_thickness, dx, dy, last, max_thickness, max_speed, out_u,
-                    out_v,
+                    coulomb, g0, k_passive, curvature, gravity, dry_thickness, dx,
+                    dy, update_maxima, max_thickness, max_speed, out_u, out_v,
                 )  # fmt: skip
                 moved_row[i] += moving
                 rate_row[i] = max(rate_row[i], rate)
@@ -307,9 +305,9 @@ def stage_update(
 
 @njit(cache=True, parallel=True, error_model="numpy")
 def project_stage(
-    dt_project, curvature, last, state_in, state_out, kinds, impulses_x,
-    impulses_y, static_gravity, coulomb, k_passive, geom, drag_coefficient,
-    gravity, dry_thickness, dx, dy, region, max_thickness, max_speed,
+    dt_project, curvature, update_maxima, state_in, state_out, kinds, impulses_x,
+    impulses_y, static_gravity, coulomb, k_passive, geom, gravity, dry_thickness,
+    dx, dy, region, max_thickness, max_speed,
 ):  # fmt: skip
     """Add the inter-cell impulses of :mod:`.exchange`, then project friction.
 
@@ -345,8 +343,8 @@ def project_stage(
                 v_star += dv / h
             moving, rate = _finish_cell(
                 r, c, h, u_star, v_star, dt_project, in_u, in_v, geom, coulomb,
-                static_gravity[r, c], k_passive, drag_coefficient, curvature,
-                gravity, dry_thickness, dx, dy, last, max_thickness, max_speed,
+                static_gravity[r, c], k_passive, curvature,
+                gravity, dry_thickness, dx, dy, update_maxima, max_thickness, max_speed,
                 out_u, out_v,
             )  # fmt: skip
             moved_row[i] += moving

@@ -1,0 +1,559 @@
+"""Verification of CoulombMixtureFlow against exact solutions (DESIGN section 5).
+
+Every check compares the solver with a closed-form solution from
+``landlab_coulomb.analytic`` (written and tested independently), or with a finer
+run of the solver itself (self-convergence). Thresholds are stated with the error
+measured when the test was written, so that a regression of the solver shows up as
+a failure rather than as a silently looser answer.
+
+1. Sliding slab, (46): finite uniform slabs on planes of 0, 20, 35 and 50 degrees
+   at slope azimuths 0, 30 and 90 degrees, read in the interior before the edge
+   waves arrive: inviscid acceleration, viscous approach, terminal velocity and
+   Coulomb arrest.
+2. Mangeney et al. (2000) dam break on an inclined plane (``k = 1``) in slope
+   coordinates, with self-convergence.
+3. Ritter's frictionless dam break, with its convergence order, and a lake at rest
+   over rough random topography.
+
+Conventions (DESIGN section 2): ``mass_flow__thickness`` is the vertical thickness
+H; the bed-normal thickness is h = H cos(theta); the velocity fields are the
+horizontal components u of the bed-tangent velocity, so on a plane the slope-
+parallel speed along the fall line is |u| / cos(theta).
+"""
+
+import functools
+import math
+
+import numba
+import numpy as np
+import pytest
+from landlab import RasterModelGrid
+
+from landlab_coulomb import CoulombMixtureFlow
+from landlab_coulomb import analytic as an
+
+G = 9.80665
+RHO = 2000.0
+VF = 0.4
+
+SLOPES = [0.0, 20.0, 35.0, 50.0]
+AZIMUTHS = [0.0, 30.0, 90.0]
+
+
+@pytest.fixture(autouse=True, scope="module")
+def _one_numba_thread():
+    """Run this module's kernels on one thread, then restore the thread count.
+
+    These runs are small (<= 5000 cells) and many (thousands of sub-steps). On the
+    shared 2-core machine, with other jobs running, numba's parallel regions
+    stall at their barriers: the same 1.5 s slab run took 0.16 to 6.1 s with 2
+    threads and 0.22 s with 1. The results checked here do not depend on the
+    thread count.
+    """
+    previous = numba.get_num_threads()
+    numba.set_num_threads(1)
+    yield
+    numba.set_num_threads(previous)
+
+
+# ---------------------------------------------------------------------------
+# 1. Sliding slab on a plane, (46)
+# ---------------------------------------------------------------------------
+
+# The slab is a square of 2 * HALF + 1 cells of uniform thickness; the grid has
+# MARGIN dry cells around it. The read region is the central 3 x 3 cells, so it
+# starts HALF - 1 = 30 cells from the slab edge. The largest displacement in these
+# tests (inviscid, 50 degrees, phi = 40, 1.5 s) is 4.4 m, so at least 25 cells
+# remain between the read region and the (upslope) edge over every run.
+# Numerical tails from the edges decay by about 1e-4 per 5 cells: on 35 degrees
+# (phi = 20, H = 2 m, 1.5 s) the relative speed errors at the centre were 2e-8,
+# 1e-12 and 4e-16 with 20, 25 and 30 cells between centre and edge.
+HALF = 31
+MARGIN = 3
+SLAB_H = 1.0  # bed-normal slab thickness h (m)
+# Viscosity giving tau = rho h^2 / (3 v_f mu) = 1 s for h = 1 m.
+MU_TAU1 = RHO * SLAB_H**2 / (3.0 * VF * 1.0)
+
+
+def _tau(mu, h=SLAB_H):
+    return RHO * h**2 / (3.0 * VF * mu)
+
+
+def _plane_slab(theta, azimuth, phi, v0=0.0, mu=0.0, h=SLAB_H):
+    """A square slab of bed-normal thickness h on b = -tan(theta) (x cos a + y sin a).
+
+    With v0 > 0 the slab starts with slope-parallel speed v0 down the fall line:
+    horizontal velocity v0 cos(theta) (cos a, sin a).
+
+    Returns ``(grid, flow, centre, cos_theta, direction)``.
+    """
+    n = 2 * HALF + 1 + 2 * MARGIN
+    grid = RasterModelGrid((n, n), xy_spacing=1.0)
+    mid = 0.5 * (n - 1)
+    x = grid.x_of_node - mid
+    y = grid.y_of_node - mid
+    a = math.radians(azimuth)
+    direction = np.array([math.cos(a), math.sin(a)])
+    cos_t = math.cos(math.radians(theta))
+    tan_t = math.tan(math.radians(theta))
+    grid.add_field(
+        "topographic__elevation",
+        -tan_t * (x * direction[0] + y * direction[1]),
+        at="node",
+    )
+    inside = (np.abs(x) <= HALF) & (np.abs(y) <= HALF)
+    grid.add_field("mass_flow__thickness", np.where(inside, h / cos_t, 0.0), at="node")
+    if v0 > 0.0:
+        names = ("mass_flow__x_velocity", "mass_flow__y_velocity")
+        for name, d in zip(names, direction, strict=True):
+            grid.add_field(name, np.where(inside, v0 * cos_t * d, 0.0), at="node")
+    kwargs = {
+        "bed_friction_angle": phi,
+        "internal_friction_angle": phi,
+        "earth_pressure": "hydrostatic",
+        "order": 2,
+    }
+    if mu > 0.0:
+        kwargs.update(fluid_viscosity=mu, lateral_viscous_stress=False)
+    flow = CoulombMixtureFlow(grid, **kwargs)
+    centre = (np.abs(x) <= 1.0) & (np.abs(y) <= 1.0)
+    return grid, flow, centre, cos_t, direction
+
+
+def _slab_state(grid, centre, cos_t, direction):
+    """Slope-parallel speeds, cross-fall-line velocity and bed-normal h at centre."""
+    u = grid.at_node["mass_flow__x_velocity"][centre]
+    v = grid.at_node["mass_flow__y_velocity"][centre]
+    speed = np.hypot(u, v) / cos_t
+    cross = (-u * direction[1] + v * direction[0]) / cos_t
+    along = (u * direction[0] + v * direction[1]) / cos_t
+    h = grid.at_node["mass_flow__thickness"][centre] * cos_t
+    return speed, along, cross, h
+
+
+def _slab_id(theta, azimuth):
+    return f"theta{theta:g}-az{azimuth:g}"
+
+
+SLAB_CASES = [(t, a) for t in SLOPES for a in AZIMUTHS]
+SLAB_IDS = [_slab_id(t, a) for t, a in SLAB_CASES]
+
+
+@pytest.mark.parametrize(("theta", "azimuth"), SLAB_CASES, ids=SLAB_IDS)
+def test_slab_inviscid_acceleration_46(theta, azimuth):
+    """Inviscid slab, phi_bed = theta - 10 deg, 1.5 s: (46) to round-off.
+
+    Speed grows linearly, v = g cos(theta) (tan(theta) - tan(phi)) t, which the
+    SSP-RK2 step integrates exactly. Measured: relative speed error <= 1.1e-15,
+    cross-fall-line velocity <= 2.1e-16 of the speed, |dh| <= 2.2e-16 m.
+    Bound: 1e-9 relative (any error in the frame, the friction normal stress,
+    or the direction of gravity is far larger; e.g. slope-normal friction
+    g cos(theta) applied to a vertical-frame drive is off by tens of percent).
+
+    On 0 deg (phi = 20 deg) the slab starts at rest and must stay exactly at rest
+    in its interior: speed exactly 0 and thickness bit-for-bit unchanged.
+    """
+    phi = max(theta - 10.0, 0.0) if theta > 0.0 else 20.0
+    grid, flow, centre, cos_t, direction = _plane_slab(theta, azimuth, phi)
+    h_before = grid.at_node["mass_flow__thickness"][centre].copy()
+    flow.run_one_step(1.5)
+    assert flow.time == pytest.approx(1.5, abs=1e-12)
+    speed, along, cross, h = _slab_state(grid, centre, cos_t, direction)
+    if theta == 0.0:
+        assert np.all(speed == 0.0)
+        assert np.array_equal(grid.at_node["mass_flow__thickness"][centre], h_before)
+        return
+    exact = float(an.translational_velocity(flow.time, SLAB_H, theta, phi))
+    assert exact > 1.0
+    assert np.max(np.abs(along - exact)) < 1e-9 * exact
+    assert np.max(np.abs(cross)) < 1e-9 * exact
+    assert np.max(np.abs(h - SLAB_H)) < 1e-12
+
+
+def _viscous_run(theta, azimuth, phi, v0, mu, chunk, duration):
+    grid, flow, centre, cos_t, direction = _plane_slab(
+        theta, azimuth, phi, v0=v0, mu=mu
+    )
+    for _ in range(int(round(duration / chunk))):
+        flow.run_one_step(chunk)
+    speed, along, cross, h = _slab_state(grid, centre, cos_t, direction)
+    exact = float(
+        an.translational_velocity(
+            flow.time,
+            SLAB_H,
+            theta,
+            phi,
+            fluid_viscosity=mu,
+            fluid_volume_fraction=VF,
+            mixture_density=RHO,
+            initial_velocity=v0,
+        )
+    )
+    err = np.max(np.abs(along - exact)) / exact
+    return err, exact, np.max(np.abs(cross)), np.max(np.abs(h - SLAB_H)), flow.time
+
+
+@pytest.mark.parametrize(("theta", "azimuth"), SLAB_CASES, ids=SLAB_IDS)
+def test_slab_viscous_approach_46(theta, azimuth):
+    """Viscous slab, tau = rho h^2 / (3 v_f mu) = 1 s, 1.5 s: (46) to round-off.
+
+    phi_bed = theta - 10 deg from rest; on 0 deg, phi = 0 and v0 = 2 m/s (pure
+    exponential decay v0 exp(-t/tau)). Steps are fixed by ``run_one_step(dt)``
+    chunks of dt = 0.03 s and, at azimuth 30 deg, 0.015 s.
+
+    The basal drag is integrated exponentially over each step,
+    u <- exp(-b dt) u_old + phi(b dt) (u_step - u_old), which is exact for a
+    constant forcing, so (46) holds to round-off at any step. Measured relative
+    speed error at t = 1.5 s: <= 4e-15 (all cases, both steps). Asserted:
+    < 1e-12, the motion stays on the fall line and h is unchanged. Backward-Euler
+    drag inside the RK stages (|u| <- |u*|/(1 + dt b)) gave 6.4e-3 here and Strang
+    splitting of an exact decay 3.7e-5; a drag with a wrong coefficient (v_f mu
+    for 3 v_f mu) is off by more than 10 %.
+    """
+    phi = max(theta - 10.0, 0.0)
+    v0 = 2.0 if theta == 0.0 else 0.0
+    tau = _tau(MU_TAU1)
+    assert tau == pytest.approx(1.0)
+    duration = 1.5
+    for chunk in (0.03, 0.015) if azimuth == 30.0 else (0.03,):
+        err, exact, cross, dh, t = _viscous_run(
+            theta, azimuth, phi, v0, MU_TAU1, chunk, duration
+        )
+        assert t == pytest.approx(duration, abs=1e-9)
+        assert exact > 0.3
+        assert err < 1e-12, err
+        assert cross < 1e-9 * exact
+        assert dh < 1e-12
+
+
+VISCOUS_STEADY_CASES = [(t, a) for t in SLOPES[1:] for a in AZIMUTHS]
+
+
+@pytest.mark.parametrize(
+    ("theta", "azimuth"),
+    VISCOUS_STEADY_CASES,
+    ids=[_slab_id(t, a) for t, a in VISCOUS_STEADY_CASES],
+)
+def test_slab_viscous_terminal_velocity_46(theta, azimuth):
+    """Viscous slab already at its terminal speed stays there: (46) with v0 = v_inf.
+
+    tau = 1 s, phi_bed = theta - 10 deg, v0 = v_inf = g cos(theta) Theta tau
+    (1.73, 1.88 and 2.22 m/s at 20, 35 and 50 deg); default (CFL) steps, 1.5 s.
+    Gravity, Coulomb friction and drag balance exactly, so the interior must keep
+    v_inf to round-off: a drag or friction term off by any factor shows up at
+    once. Measured: relative error <= 1.3e-15. Bound: 1e-9.
+    """
+    phi = theta - 10.0
+    tau = _tau(MU_TAU1)
+    v_inf = G * math.cos(math.radians(theta)) * float(an.theta_parameter(theta, phi))
+    v_inf *= tau
+    grid, flow, centre, cos_t, direction = _plane_slab(
+        theta, azimuth, phi, v0=v_inf, mu=MU_TAU1
+    )
+    flow.run_one_step(1.5)
+    speed, along, cross, h = _slab_state(grid, centre, cos_t, direction)
+    exact = float(
+        an.translational_velocity(
+            flow.time,
+            SLAB_H,
+            theta,
+            phi,
+            fluid_viscosity=MU_TAU1,
+            fluid_volume_fraction=VF,
+            mixture_density=RHO,
+            initial_velocity=v_inf,
+        )
+    )
+    assert exact == pytest.approx(v_inf, rel=1e-12)
+    assert np.max(np.abs(along - exact)) < 1e-9 * exact
+    assert np.max(np.abs(cross)) < 1e-9 * exact
+    assert np.max(np.abs(h - SLAB_H)) < 1e-12
+
+
+@pytest.mark.parametrize(("theta", "azimuth"), SLAB_CASES, ids=SLAB_IDS)
+def test_slab_coulomb_arrest_time_46(theta, azimuth):
+    """Inviscid slab with v0 = 2 m/s and tan(phi) > tan(theta) stops at t* exactly.
+
+    phi_bed = theta + 10 deg (20 deg on the flat). The slab decelerates linearly
+    and stops at t* = v0 / (g cos(theta) (tan(phi) - tan(theta))): 0.560, 1.017,
+    0.831 and 0.587 s on 0, 20, 35 and 50 deg. With ``run_one_step(0.01)`` chunks
+    (one sub-step each), the interior speed must (i) follow (46) to 1e-9 v0 at
+    every chunk before the stop, (ii) first be exactly 0.0 at the end of the
+    chunk that contains t*: t* <= t_stop < t* + 0.01, and (iii) stay exactly
+    0.0, with h bit-for-bit unchanged, for 0.2 s afterwards. Measured:
+    t_stop - t* = 0.0097, 0.0029, 0.0095, 0.0028 s (inside the chunk at every
+    azimuth); speed error before the stop <= 8e-15 m/s.
+    """
+    phi = theta + 10.0 if theta > 0.0 else 20.0
+    v0 = 2.0
+    chunk = 0.01
+    grid, flow, centre, cos_t, direction = _plane_slab(theta, azimuth, phi, v0=v0)
+    t_star = float(an.arrest_time(v0, SLAB_H, theta, phi))
+    assert 0.5 < t_star < 1.1
+
+    t_stop = None
+    h_stop = None
+    while flow.time < t_star + 0.2:
+        flow.run_one_step(chunk)
+        speed, along, cross, h = _slab_state(grid, centre, cos_t, direction)
+        if t_stop is None:
+            if np.all(speed == 0.0):
+                t_stop = flow.time
+                h_stop = grid.at_node["mass_flow__thickness"][centre].copy()
+            else:
+                exact = float(
+                    an.translational_velocity(
+                        flow.time, SLAB_H, theta, phi, initial_velocity=v0
+                    )
+                )
+                assert np.max(np.abs(along - exact)) < 1e-9 * v0, flow.time
+                assert np.max(np.abs(cross)) < 1e-9 * v0
+        else:
+            assert np.all(speed == 0.0), f"moving again at t = {flow.time}"
+            assert np.array_equal(grid.at_node["mass_flow__thickness"][centre], h_stop)
+    assert t_stop is not None, "the slab never stopped"
+    assert t_star - 1e-9 <= t_stop < t_star + chunk + 1e-9
+    assert np.max(np.abs(h_stop * cos_t - SLAB_H)) < 1e-12
+
+
+# ---------------------------------------------------------------------------
+# 2 and 3. Dam breaks on a 1-D strip in slope coordinates
+# ---------------------------------------------------------------------------
+
+
+def _window_l1(h_num, xi, dxi, exact, x_rear, x_front):
+    """L1 of h over [x_rear - 5 dxi, x_front + 5 dxi] / integral of h_exact there.
+
+    ``exact(s)`` returns the exact bed-normal h at slope positions s; the
+    denominator is integrated on a fine grid (200 000 intervals).
+    """
+    w = (xi > x_rear - 5.0 * dxi) & (xi < x_front + 5.0 * dxi)
+    lo, hi = xi[w][0] - 0.5 * dxi, xi[w][-1] + 0.5 * dxi
+    s = np.linspace(lo, hi, 200_001)
+    denominator = np.trapezoid(exact(s), s)
+    return (
+        float(np.sum(np.abs(h_num[w] - exact(xi[w]))) * dxi / denominator),
+        w,
+        denominator,
+    )
+
+
+@functools.cache
+def _dam_break(theta, delta, h0, t_end, dxi, coarse=2.0):
+    """Dam break on a plane of theta degrees, bed friction delta, in slope coordinates.
+
+    A strip of 3 rows (one core row, closed top and bottom edges: 1-D), open
+    ends. Cells are dxi long along the slope (dx = dxi cos(theta) horizontally);
+    the bed is b = -xi sin(theta). The dam is the face at xi = 0; cell centres
+    sit at (k + 1/2) dxi, aligned for every dxi = coarse / 2^j so that pairs of
+    fine cells restrict exactly onto a coarse cell. The reservoir of bed-normal
+    thickness h0 (vertical h0 / cos(theta)) spans -L < xi < 0 with
+    L = 2 c0 t + 25 m: in the frame sliding with the reservoir the disturbance
+    from its upstream tail travels at c0 and meets the dam rarefaction at
+    t = L / (2 c0), after the end of the run, so the fan window sees an infinite
+    reservoir.
+
+    Returns ``(xi, h)``: cell centres and bed-normal thickness along the strip.
+    """
+    th = math.radians(theta)
+    cos_t = math.cos(th)
+    c0 = math.sqrt(G * cos_t * h0)
+    length = 2.0 * c0 * t_end + 25.0
+    _, x_front = an.mangeney_front_positions(t_end, h0, theta, delta, G)
+    n_up = int(math.ceil((length + 6.0) / coarse) * round(coarse / dxi))
+    n_dn = int(math.ceil((float(x_front) + 20.0) / coarse) * round(coarse / dxi))
+    ncols = n_up + n_dn
+    rows = 3
+    grid = RasterModelGrid((rows, ncols), xy_spacing=dxi * cos_t)
+    grid.set_closed_boundaries_at_grid_edges(False, True, False, True)
+    xi = (np.arange(ncols) - n_up + 0.5) * dxi
+    xi_node = np.tile(xi, rows)
+    grid.add_field("topographic__elevation", -xi_node * math.sin(th), at="node")
+    grid.add_field(
+        "mass_flow__thickness",
+        np.where((xi_node < 0.0) & (xi_node > -length), h0 / cos_t, 0.0),
+        at="node",
+    )
+    flow = CoulombMixtureFlow(
+        grid,
+        bed_friction_angle=delta,
+        internal_friction_angle=delta,
+        earth_pressure="hydrostatic",
+        order=2,
+    )
+    flow.run_one_step(t_end)
+    assert flow.time == pytest.approx(t_end, abs=1e-9)
+    h = grid.at_node["mass_flow__thickness"].reshape(rows, ncols)[1] * cos_t
+    xi.flags.writeable = False
+    h.flags.writeable = False
+    return xi, h
+
+
+def _mangeney_l1(theta, delta, h0, t_end, dxi):
+    xi, h = _dam_break(theta, delta, h0, t_end, dxi)
+    x_rear, x_front = an.mangeney_front_positions(t_end, h0, theta, delta, G)
+
+    def exact(s):
+        return an.mangeney_dam_break(s, t_end, h0, theta, delta, G)[0]
+
+    l1, window, denominator = _window_l1(h, xi, dxi, exact, x_rear, x_front)
+    return l1, window, denominator
+
+
+def _restricted_l1(theta, delta, h0, t_end, dxi, fine):
+    """L1 between the run at dxi and the run at ``fine`` restricted onto it.
+
+    Restriction averages the dxi / fine fine cells inside each coarse cell. The
+    result is normalised and windowed as the exact-solution norm at dxi.
+    """
+    xi_c, h_c = _dam_break(theta, delta, h0, t_end, dxi)
+    xi_f, h_f = _dam_break(theta, delta, h0, t_end, fine)
+    ratio = int(round(dxi / fine))
+    assert xi_f.size == ratio * xi_c.size
+    assert np.allclose(xi_f.reshape(-1, ratio).mean(axis=1), xi_c, atol=1e-9)
+    h_r = h_f.reshape(-1, ratio).mean(axis=1)
+    _, window, denominator = _mangeney_l1(theta, delta, h0, t_end, dxi)
+    return float(np.sum(np.abs(h_c[window] - h_r[window])) * dxi / denominator)
+
+
+@pytest.mark.slow
+def test_mangeney_gentle_slope_10_5():
+    """Mangeney dam break, theta = 10, delta = 5 deg, h0 = 4 m, t = 15 s, 1 m cells.
+
+    Window [x_A - 5, x_B + 5] = [-1.7, 288.0] m (the whole fan has slid past
+    the dam: m = 0.857 m/s2). On this gentle plane the
+    lake-balanced closure and Savage-Hutter nearly coincide (DESIGN 2).
+    Measured L1: 0.448 % at 1 m cells (0.404 % at 0.5 m; ``order=1`` gives
+    4.4 %). Bound: 1.5 %.
+    """
+    l1, _, _ = _mangeney_l1(10.0, 5.0, 4.0, 15.0, 1.0)
+    assert l1 <= 0.015
+
+
+@pytest.mark.slow
+def test_mangeney_gentle_slope_self_convergence():
+    """Self-convergence of the 10/5 deg dam break: 2, 1, 0.5 and 0.25 m cells.
+
+    Same closure at every resolution, so the runs must converge to each other.
+    d(a, b) is the L1 between the run at a and the run at b restricted onto it
+    (fine cells averaged inside each coarse cell), normalised and windowed as
+    the exact norm at a.
+
+    Measured:
+
+    ==============  =======  =======  =======  =======
+    cells (m)       2        1        0.5      0.25
+    ==============  =======  =======  =======  =======
+    L1 vs exact     0.599 %  0.448 %  0.404 %  0.423 %
+    d(a, a/2)       0.248 %  0.161 %  0.112 %
+    ==============  =======  =======  =======  =======
+
+    d(1 m, 0.5 m) = 0.161 % and d(1 m, 0.25 m) = 0.269 %. Observed
+    self-convergence orders log2(d(2,1)/d(1,0.5)) = 0.63 and
+    log2(d(1,0.5)/d(0.5,0.25)) = 0.52 (the dry front and the kinks at x_A and
+    x_B limit it). The error against the exact solution stops falling below
+    0.5 m and levels off near 0.42 %: that is the closure's O(|grad H| tan(theta))
+    difference from Savage-Hutter (DESIGN 2 expects about 0.5 % here), not a
+    discretisation error, so L1(0.25 m) is not asserted to be below L1(0.5 m).
+
+    Asserted: d(a, a/2) decreases with refinement at an order > 0.4 at each
+    level; the 0.5 m run is closer to the exact solution than the 1 m run,
+    which is closer than the 2 m run; d(1 m, 0.25 m) < 0.5 %; every
+    resolution is within the 1.5 % of the 1 m test.
+    """
+    args = (10.0, 5.0, 4.0, 15.0)
+    d = [_restricted_l1(*args, dxi, 0.5 * dxi) for dxi in (2.0, 1.0, 0.5)]
+    e = [_mangeney_l1(*args, dxi)[0] for dxi in (2.0, 1.0, 0.5, 0.25)]
+    orders = [math.log2(d[0] / d[1]), math.log2(d[1] / d[2])]
+    assert min(orders) > 0.4, (d, orders)
+    assert e[2] < e[1] < e[0], e
+    assert _restricted_l1(*args, 1.0, 0.25) < 0.005
+    assert max(e) <= 0.015
+
+
+@pytest.mark.slow
+def test_mangeney_steep_slope_30_20():
+    """Mangeney dam break, theta = 30, delta = 20 deg, h0 = 20 m, t = 10 s, 1 m cells.
+
+    Window [x_A - 5, x_B + 5] = [-44.7, 356.3] m.
+
+    DESIGN 2/5: the lake-balanced closure differs from Savage-Hutter by
+    O(|grad H| tan(theta)), about 2.8 % when converged. Measured L1: 2.394 % at
+    1 m cells (2.397 % at 0.5 m: converged to the closure, not to SH).
+    Bound: 4 % (``order=1`` gives 3.7 %: this case checks the closure's size,
+    the 10/5 deg case checks the scheme).
+    """
+    l1, _, _ = _mangeney_l1(30.0, 20.0, 20.0, 10.0, 1.0)
+    assert l1 <= 0.04
+
+
+def _ritter_l1(dxi, h0=1.0, t_end=5.0):
+    xi, h = _dam_break(0.0, 0.0, h0, t_end, dxi, coarse=0.5)
+    c0 = math.sqrt(G * h0)
+
+    def exact(s):
+        return an.ritter_dam_break(s, t_end, h0, G)[0]
+
+    l1, _, _ = _window_l1(h, xi, dxi, exact, -c0 * t_end, 2.0 * c0 * t_end)
+    return l1
+
+
+def test_ritter_dam_break_quarter_metre():
+    """Frictionless dam break (phi_bed = phi_int = 0), h0 = 1 m, 0.25 m cells, 5 s.
+
+    Window [-c0 t - 5 dx, 2 c0 t + 5 dx] = [-16.9, 32.6] m. Measured L1: 0.709 %
+    (``order=1`` gives 2.47 %). Bound: 1 %.
+    """
+    assert _ritter_l1(0.25) < 0.01
+
+
+@pytest.mark.slow
+def test_ritter_dam_break_convergence_order():
+    """Ritter dam break: convergence order of L1(h), 0.5 to 0.0625 m cells.
+
+    Measured L1: 1.356 %, 0.709 %, 0.366 %, 0.186 % at 0.5, 0.25, 0.125 and
+    0.0625 m -> orders 0.94, 0.95, 0.98 (first order: the dry front and the
+    kinks at the rarefaction ends limit a second-order scheme to first order in
+    L1; a first-order scheme gives 2.47 % at 0.25 m). Asserted: every order
+    > 0.8, and L1(0.0625 m) < 0.25 %.
+    """
+    e = [_ritter_l1(dx) for dx in (0.5, 0.25, 0.125, 0.0625)]
+    orders = [math.log2(e[k] / e[k + 1]) for k in range(3)]
+    assert min(orders) > 0.8, (e, orders)
+    assert e[3] < 0.0025
+
+
+@pytest.mark.parametrize("walls", [True, False], ids=["walls", "open"])
+def test_lake_at_rest_rough_topography(walls):
+    """Lake at rest on a rough random bed (40 x 40, 1 m cells, bed U(0, 6) m).
+
+    Water level 4 m, H = max(0, 4 - z): about 66 % of the core is wet, with
+    shorelines and islands at grid scale. lambda = 1 (pore_pressure_ratio = 1)
+    and zero friction: frictionless shallow water. After 5 s: max |u|, |v| <
+    1e-10 m/s and H unchanged to 1e-12 m, with walls and with the open
+    perimeter (which the lake touches). Measured in both: |u|, |v| <= 1.4e-14
+    m/s, |dH| <= 1.8e-15 m; outflow 0 with walls, 1.8e-13 m3 when open.
+    """
+    grid = RasterModelGrid((40, 40), xy_spacing=1.0)
+    if walls:
+        grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
+    rng = np.random.default_rng(20010101)
+    z = rng.uniform(0.0, 6.0, grid.number_of_nodes)
+    grid.add_field("topographic__elevation", z, at="node")
+    h0 = np.maximum(0.0, 4.0 - z)
+    grid.add_field("mass_flow__thickness", h0.copy(), at="node")
+    flow = CoulombMixtureFlow(
+        grid,
+        bed_friction_angle=0.0,
+        internal_friction_angle=0.0,
+        pore_pressure_ratio=1.0,
+        earth_pressure="hydrostatic",
+    )
+    core = grid.core_nodes
+    assert 0.5 < np.mean(h0[core] > 0.0) < 0.8
+    flow.run_one_step(5.0)
+    assert flow.time == pytest.approx(5.0)
+    assert np.max(np.abs(grid.at_node["mass_flow__x_velocity"][core])) < 1e-10
+    assert np.max(np.abs(grid.at_node["mass_flow__y_velocity"][core])) < 1e-10
+    h = grid.at_node["mass_flow__thickness"]
+    assert np.max(np.abs(h[core] - h0[core])) < 1e-12
