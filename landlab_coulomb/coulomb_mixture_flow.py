@@ -11,9 +11,7 @@ import math
 import numpy as np
 from landlab import Component, RasterModelGrid
 
-from .analytic import earth_pressure_coefficients
 from .numerics import CLOSED, CORE
-from .numerics.exchange import lateral_exchange
 from .numerics.fluxes import face_fluxes
 from .numerics.friction import basal_drag_step
 from .numerics.reconstruction import compute_slopes
@@ -24,7 +22,7 @@ from .numerics.topology import (
     node_kinds,
     wet_bounding_box,
 )
-from .numerics.update import draining_factors, project_stage, stage_update
+from .numerics.update import draining_factors, stage_update
 
 _EARTH_PRESSURE = ("coulomb", "hydrostatic")
 _DIFFUSION_METHODS = ("series", "first_term")
@@ -248,7 +246,7 @@ class CoulombMixtureFlow(Component):
         fluid_volume_fraction=0.4,
         hydraulic_diffusivity=0.0,
         pore_pressure_ratio=0.0,
-        earth_pressure="coulomb",
+        earth_pressure="hydrostatic",
         pore_pressure_diffusion="series",
         pore_pressure_transport="pressure",
         curvature=True,
@@ -272,9 +270,8 @@ class CoulombMixtureFlow(Component):
         self._tan_bed_friction = _tangent_of_angle(
             bed_friction_angle, "bed_friction_angle", grid
         )
-        self._tan_internal_friction = _tangent_of_angle(
-            internal_friction_angle, "internal_friction_angle", grid
-        )
+        # phi_int enters through earth pressure and transverse shear (next version).
+        _tangent_of_angle(internal_friction_angle, "internal_friction_angle", grid)
         self._density = _checked_number(
             mixture_density, "mixture_density", "(0, inf)", lambda x: x > 0
         )
@@ -303,14 +300,16 @@ class CoulombMixtureFlow(Component):
         _check_choice(
             pore_pressure_transport, "pore_pressure_transport", _TRANSPORT_MODES
         )
+        if earth_pressure == "coulomb":
+            raise NotImplementedError(
+                "earth_pressure='coulomb' (k_act/pass from (24)/(25)) is not "
+                "available yet; use earth_pressure='hydrostatic'"
+            )
         self._order = int(order)
         self._curvature = bool(curvature)
         self._earth_pressure = earth_pressure
         self._pressure_mode = pore_pressure_transport == "pressure"
         self._first_term = pore_pressure_diffusion == "first_term"
-        # The explicit sign switch of k is unstable; only the stability study
-        # (benchmarks/earth_pressure_stability.py) turns it on.
-        self._explicit_switch = False
         self._drag_coefficient = (
             3.0 * self._fluid_volume_fraction * self._fluid_viscosity / self._density
         )
@@ -319,9 +318,6 @@ class CoulombMixtureFlow(Component):
             self._fluid_volume_fraction * self._fluid_viscosity / self._density
             if viscous
             else 0.0
-        )
-        self._set_earth_pressure_coefficients(
-            bed_friction_angle, internal_friction_angle
         )
 
         self._allocate()
@@ -455,28 +451,6 @@ class CoulombMixtureFlow(Component):
 
     # -- state ------------------------------------------------------------------
 
-    def _set_earth_pressure_coefficients(
-        self, bed_friction_angle, internal_friction_angle
-    ):
-        """k_act/pass from (24), or (25) where phi_bed >= phi_int, per node."""
-        shape = self._shape
-        phi_int = np.broadcast_to(
-            np.asarray(internal_friction_angle, dtype=float),
-            (self._grid.number_of_nodes,),
-        ).reshape(shape)
-        self._sin_internal_friction = np.sin(np.radians(phi_int))
-        if self._earth_pressure == "coulomb":
-            phi_bed = np.broadcast_to(
-                np.asarray(bed_friction_angle, dtype=float),
-                (self._grid.number_of_nodes,),
-            ).reshape(shape)
-            k_act, k_pass = earth_pressure_coefficients(phi_int, phi_bed)
-            self._k_active = np.ascontiguousarray(k_act, dtype=float)
-            self._k_passive = np.ascontiguousarray(k_pass, dtype=float)
-        else:
-            self._k_active = np.ones(shape)
-            self._k_passive = np.ones(shape)
-
     def _validate_fields(self):
         """Check the input fields; raise ValueError before anything is changed."""
         at_node = self._grid.at_node
@@ -520,7 +494,6 @@ class CoulombMixtureFlow(Component):
         self._coulomb = np.zeros(shape)
         self._factor = np.ones(shape)
         self._faces = [tuple(np.zeros(shape) for _ in range(4)) for _ in range(2)]
-        self._impulses = [tuple(np.zeros(shape) for _ in range(2)) for _ in range(2)]
         self._h1, self._u1, self._v1 = (np.zeros(shape) for _ in range(3))
         self._old_velocity = (np.zeros(shape), np.zeros(shape))
         # Transported scalars: the undrained pore pressure (or ratio), and the
@@ -671,7 +644,7 @@ class CoulombMixtureFlow(Component):
         the largest CFL rate of ``state``."""
         rate = compute_slopes(
             state, self._bed, self._kinds, self._geom[0], self._geom[1],
-            self._tan_bed_friction, self._k_passive, self._pressure_mode,
+            self._tan_bed_friction, self._pressure_mode,
             self._density, self._first_term, self._g, DENOMINATOR_FLOOR,
             self._dry_thickness, self._dx, self._dy, self._grown(region),
             *self._slopes, self._slope_s, self._static_gravity, self._ratio,
@@ -704,38 +677,19 @@ class CoulombMixtureFlow(Component):
             self._dx, self._dy, region, self._factor,
         )  # fmt: skip
         self._copy_to_ghosts(self._factor)
-        exchange = self._earth_pressure == "coulomb"
         # With drag, the maxima are taken after the drag step.
         maxima = last and self._drag_coefficient == 0.0
         rate, moved, clipped, outflow = stage_update(
-            a0, a1, dt, self._order, self._curvature, not exchange, last, maxima,
+            a0, a1, dt, self._order, self._curvature, last, maxima,
             self._state0, state_in, state_out, self._kinds, self._factor,
             self._faces[0], self._face_scalars[0], self._faces[1],
             self._face_scalars[1], self._slopes[0], self._slopes[1],
-            self._static_gravity, self._coulomb, self._k_passive, self._geom,
+            self._static_gravity, self._coulomb, self._geom,
             self._viscosity, self._pressure_mode,
             self._density, self._diffusivity, self._g, self._dry_thickness,
             self._dx, self._dy, region, self._max_thickness, self._max_speed,
         )  # fmt: skip
         self._copy_to_ghosts(*state_out)
-        if exchange:
-            for direction, spacing in ((0, self._dx), (1, self._dy)):
-                lateral_exchange(
-                    direction, a1 * dt, self._explicit_switch, *state_out[:3],
-                    *state_in[1:3], self._ratio, self._static_gravity,
-                    self._k_active, self._k_passive, self._sin_internal_friction,
-                    self._kinds, self._dry_thickness, spacing,
-                    *face_regions[direction], *self._impulses[direction],
-                )  # fmt: skip
-            rate, moving = project_stage(
-                a1 * dt, self._curvature, maxima, state_in, state_out, self._kinds,
-                self._impulses[0], self._impulses[1], self._static_gravity,
-                self._coulomb, self._k_passive, self._geom, self._g,
-                self._dry_thickness, self._dx, self._dy, region,
-                self._max_thickness, self._max_speed,
-            )  # fmt: skip
-            moved += moving
-            self._copy_to_ghosts(*state_out[1:3])
         return rate, moved, clipped, outflow
 
     def _stable_step(self, rate):

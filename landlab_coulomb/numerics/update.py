@@ -2,9 +2,7 @@
 
 A stage forms ``U_out = a0 U_base + a1 (U_in - dt L(U_in))`` (SSP-RK2:
 ``(a0, a1) = (0, 1)`` then ``(1/2, 1/2)``) and then projects basal friction with
-``a1 dt`` (DESIGN section 3, "friction inside SSP-RK2"). When inter-cell Coulomb
-stresses are on, the projection waits until :mod:`.exchange` has added them
-(``project_stage``).
+``a1 dt`` (DESIGN section 3, "friction inside SSP-RK2").
 
 Arguments are grouped in tuples: a state is ``(H, u, v, scalars)``; faces are
 ``(mass, momentum_left, momentum_right, tangential)``; the bed geometry is
@@ -108,7 +106,7 @@ def lateral_viscous_acceleration(
 @njit(cache=True, inline="always", error_model="numpy")
 def _finish_cell(
     r, c, h_out, u_star, v_star, dt_project, in_u, in_v, geom, coulomb, g0,
-    k_passive, curvature, gravity, dry_thickness, dx, dy, update_maxima,
+    curvature, gravity, dry_thickness, dx, dy, update_maxima,
     max_thickness, max_speed, out_u, out_v,
 ):  # fmt: skip
     """Basal Coulomb friction by projection; returns (moving, CFL rate)."""
@@ -134,7 +132,7 @@ def _finish_cell(
     out_v[r, c] = v_new
     rate = 0.0
     if h_out > 0.0:
-        a = math.sqrt(k_passive[r, c] * g0 * h_out)
+        a = math.sqrt(g0 * h_out)
         rate = (abs(u_new) + a) / dx + (abs(v_new) + a) / dy
     if update_maxima:
         if h_out > max_thickness[r, c]:
@@ -149,10 +147,10 @@ def _finish_cell(
 
 @njit(cache=True, parallel=True, error_model="numpy")
 def stage_update(
-    a0, a1, dt, order, curvature, project, last, update_maxima,
+    a0, a1, dt, order, curvature, last, update_maxima,
     base, state_in, state_out, kinds, factor,
     faces_x, scalar_x, faces_y, scalar_y,
-    slope_h, slope_eta, static_gravity, coulomb, k_passive, geom,
+    slope_h, slope_eta, static_gravity, coulomb, geom,
     viscosity, pressure_mode, density, diffusivity,
     gravity, dry_thickness, dx, dy, region, max_thickness, max_speed,
 ):  # fmt: skip
@@ -166,16 +164,15 @@ def stage_update(
     is the drainage age ``D t / h^2`` of :mod:`.pore_pressure`, advanced by
     ``D dt / h^2`` in the last stage.
 
-    With ``project=False`` the velocities written are those before basal
-    friction, for :func:`project_stage`. ``update_maxima`` records the running
-    maxima of thickness and along-bed speed.
+    ``update_maxima`` records the running maxima of thickness and along-bed
+    speed.
 
     Returns
     -------
     tuple
         ``(rate, moved, clipped, outflow)``: the largest CFL rate of the output
-        (1/s), the number of cells whose thickness changed or (when projected)
-        whose velocity is non-zero, the number of pore pressures clipped, and the
+        (1/s), the number of cells whose thickness changed or whose velocity is
+        non-zero, the number of pore pressures clipped, and the
         outward mass flux through open faces (m3/s, already scaled).
     """
     base_h, base_u, base_v, base_s = base
@@ -288,66 +285,12 @@ def stage_update(
 
             u_star = qx / h_out if h_out > dry_thickness else 0.0
             v_star = qy / h_out if h_out > dry_thickness else 0.0
-            if project:
-                moving, rate = _finish_cell(
-                    r, c, h_out, u_star, v_star, a1 * dt, in_u, in_v, geom,
-                    coulomb, g0, k_passive, curvature, gravity, dry_thickness, dx,
-                    dy, update_maxima, max_thickness, max_speed, out_u, out_v,
-                )  # fmt: skip
-                moved_row[i] += moving
-                rate_row[i] = max(rate_row[i], rate)
-            else:
-                out_u[r, c] = u_star
-                out_v[r, c] = v_star
-    rate = rate_row.max() if n > 0 else 0.0
-    return rate, moved_row.sum(), clipped_row.sum(), outflow_row.sum()
-
-
-@njit(cache=True, parallel=True, error_model="numpy")
-def project_stage(
-    dt_project, curvature, update_maxima, state_in, state_out, kinds, impulses_x,
-    impulses_y, static_gravity, coulomb, k_passive, geom, gravity, dry_thickness,
-    dx, dy, region, max_thickness, max_speed,
-):  # fmt: skip
-    """Add the inter-cell impulses of :mod:`.exchange`, then project friction.
-
-    ``impulses_x``/``impulses_y`` are ``(normal, shear)`` per face (m2/s).
-    Returns ``(rate, moving)``.
-    """
-    _, in_u, in_v, _ = state_in
-    out_h, out_u, out_v, _ = state_out
-    normal_x, shear_x = impulses_x
-    normal_y, shear_y = impulses_y
-    r0, r1, c0, c1 = region
-    n = r1 - r0
-    rate_row = np.zeros(n)
-    moved_row = np.zeros(n, dtype=np.int64)
-    for r in prange(r0, r1):
-        i = r - r0
-        for c in range(c0, c1):
-            if kinds[r, c] != CORE:
-                continue
-            h = out_h[r, c]
-            u_star = out_u[r, c]
-            v_star = out_v[r, c]
-            if h > dry_thickness:
-                # Normal impulses leave the left (low) cell and enter the right;
-                # shear impulses enter the left and leave the right.
-                du = (normal_x[r, c - 1] - normal_x[r, c]) + (
-                    shear_y[r, c] - shear_y[r - 1, c]
-                )
-                dv = (shear_x[r, c] - shear_x[r, c - 1]) + (
-                    normal_y[r - 1, c] - normal_y[r, c]
-                )
-                u_star += du / h
-                v_star += dv / h
             moving, rate = _finish_cell(
-                r, c, h, u_star, v_star, dt_project, in_u, in_v, geom, coulomb,
-                static_gravity[r, c], k_passive, curvature,
-                gravity, dry_thickness, dx, dy, update_maxima, max_thickness, max_speed,
-                out_u, out_v,
+                r, c, h_out, u_star, v_star, a1 * dt, in_u, in_v, geom, coulomb, g0,
+                curvature, gravity, dry_thickness, dx, dy, update_maxima,
+                max_thickness, max_speed, out_u, out_v,
             )  # fmt: skip
             moved_row[i] += moving
             rate_row[i] = max(rate_row[i], rate)
     rate = rate_row.max() if n > 0 else 0.0
-    return rate, moved_row.sum()
+    return rate, moved_row.sum(), clipped_row.sum(), outflow_row.sum()
