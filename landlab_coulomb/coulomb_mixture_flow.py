@@ -52,10 +52,10 @@ class CoulombMixtureFlow(Component):
     ``3 v_f mu v / h`` resist motion; material stops exactly where friction holds
     it.
 
-    The pore-pressure ratio ``lambda`` moves with the material, so a uniform
-    ``kappa`` stays ``kappa`` (this version has no pore-pressure diffusion), and
-    ``mass_flow__basal_pore_pressure`` reports ``lambda sigma_0``. Earth pressure
-    is hydrostatic (``k = 1``).
+    The basal pore pressure moves with the material (59) and drains normal to the
+    bed (63); lateral viscous stresses act along the bed. Earth pressure is
+    hydrostatic (``k = 1``) in this version: ``earth_pressure="coulomb"``
+    (k_act/pass and transverse Coulomb shear) raises ``NotImplementedError``.
 
     Boundaries follow ``grid.status_at_node``: closed nodes are walls, open
     (fixed-value or fixed-gradient) nodes let mass out but not in, and looped nodes
@@ -78,8 +78,8 @@ class CoulombMixtureFlow(Component):
     fluid_volume_fraction : float, optional
         Fluid volume fraction ``v_f`` (in [0, 1]).
     hydraulic_diffusivity : float, optional
-        Pore-pressure diffusivity ``D`` (m2/s, >= 0). Only 0 (no dissipation) is
-        available in this version.
+        Pore-pressure diffusivity ``D`` (m2/s, >= 0) of the bed-normal drainage
+        (63); 0: pore pressure does not dissipate.
     pore_pressure_ratio : float, optional
         ``kappa`` in [0, 1]: the initial ``lambda`` where no pore-pressure field is
         given.
@@ -87,13 +87,19 @@ class CoulombMixtureFlow(Component):
         Lateral stress closure. Only ``"hydrostatic"`` (``k = 1``) is available in
         this version, and is the default.
     pore_pressure_diffusion : {"series", "first_term"}, optional
-        Form of (63) used for pore-pressure diffusion.
+        Form of (63) used for pore-pressure diffusion: the full series, or the
+        paper's approximation (first term for h / sqrt(4 D t) > 0.5, else 0).
+    pore_pressure_transport : {"pressure", "ratio"}, optional
+        What moves with the material: the basal pore pressure itself, as (59)
+        says, or the ratio ``lambda``. Without drainage (``D = 0``) a spreading
+        flow keeps its source's pressure under (59), so its thin parts liquefy;
+        ``"ratio"`` keeps a uniform ``kappa`` uniform instead.
     curvature : bool, optional
         Include the centripetal normal stress of (31b) in basal friction.
     lateral_viscous_stress : bool, optional
-        Include the lateral viscous terms ``v_f mu h lap(v)`` of (39). They are not
-        available in this version, so ``fluid_viscosity > 0`` requires
-        ``lateral_viscous_stress=False``.
+        Include the lateral viscous terms ``v_f mu h lap(v)`` of (39), written
+        along the bed; closed boundaries are no-slip walls for them. They are
+        explicit, so they limit the step to ``rho dx^2 / (4 v_f mu)``.
     order : {1, 2}, optional
         Spatial order of the reconstruction.
     cfl : float, optional
