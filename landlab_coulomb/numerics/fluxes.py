@@ -34,6 +34,29 @@ def _clear(face_mass, face_left, face_right, face_tangential, face_scalar, r, c)
         face_scalar[k, r, c] = 0.0
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def held_at_rest(dry, other_dry, riemann, own, coulomb, gravity, thickness, spacing):
+    """Whether a cell at rest stays held on this face by its Coulomb capacity.
+
+    The capacity ``(1 - lambda) tan(phi_bed) g_0 H dx`` (per unit face length and
+    density) must absorb the difference between the Riemann momentum flux and
+    the cell's own hydrostatic pressure; facing a dry cell, the whole own
+    pressure (a free face), so that a cliff stands only while
+    ``H / dx <= 2 (1 - lambda) tan(phi_bed)``. A dry cell has nothing to hold.
+
+    Examples
+    --------
+    >>> held_at_rest(False, True, 0.0, 5.0, 0.5, 10.0, 1.0, 1.0)
+    True
+    >>> held_at_rest(False, True, 0.0, 5.0, 0.4, 10.0, 1.0, 1.0)
+    False
+    """
+    if dry:
+        return True
+    excess = own if other_dry else abs(riemann - own)
+    return excess <= coulomb * gravity * thickness * spacing
+
+
 @njit(cache=True, parallel=True, error_model="numpy")
 def face_fluxes(
     direction, order, state, bed, kinds, slopes, slope_s, static_gravity, coulomb,
@@ -103,21 +126,49 @@ def face_fluxes(
                 mass, momentum = hll_flux(hs_l, vn_l, hs_r, vn_r, g_face)
                 left = momentum + 0.5 * (g_l * h_l * h_l - g_face * hs_l * hs_l)
                 right = momentum + 0.5 * (g_r * h_r * h_r - g_face * hs_r * hs_r)
-                if static_l and static_r:
-                    # Static-interface rule: no mass crosses a face between two
-                    # cells at rest. At second order each side keeps its own
-                    # hydrostatic pressure when both cells' Coulomb capacity can
-                    # absorb the Riemann excess; otherwise a thin rim cell would
-                    # be blown off a stable pile.
+                # Cells at rest that their Coulomb capacity holds (DESIGN 3,
+                # static-interface rule and faces at rest).
+                dry_l = thickness[r, c] <= dry_thickness
+                dry_r = thickness[rr, cr] <= dry_thickness
+                own_l = 0.5 * g_l * h_l * h_l
+                own_r = 0.5 * g_r * h_r * h_r
+                holds_l = static_l and held_at_rest(
+                    dry_l, dry_r, left, own_l, coulomb[r, c], g_l, thickness[r, c],
+                    spacing,
+                )  # fmt: skip
+                holds_r = static_r and held_at_rest(
+                    dry_r, dry_l, right, own_r, coulomb[rr, cr], g_r,
+                    thickness[rr, cr], spacing,
+                )  # fmt: skip
+                # Static-interface rule: no mass crosses a face between two cells
+                # at rest that their friction holds, or the upwind diffusion of h
+                # in the HLL flux makes a stable pile creep. At first order,
+                # whose Riemann pressure overloads thin rims, none crosses any
+                # face between two cells at rest.
+                if static_l and static_r and (order == 1 or (holds_l and holds_r)):
                     mass = 0.0
+                if holds_l and holds_r:
                     if order == 2:
-                        own_l = 0.5 * g_l * h_l * h_l
-                        own_r = 0.5 * g_r * h_r * h_r
-                        cap_l = coulomb[r, c] * g_l * thickness[r, c] * spacing
-                        cap_r = coulomb[rr, cr] * g_r * thickness[rr, cr] * spacing
-                        if abs(left - own_l) <= cap_l and abs(right - own_r) <= cap_r:
-                            left = own_l
-                            right = own_r
+                        # Each side keeps its own hydrostatic pressure: the
+                        # Riemann pressure would blow a thin rim cell off a
+                        # stable pile.
+                        left = own_l
+                        right = own_r
+                elif holds_l:
+                    # A held cell is rigid for its moving neighbour, which feels
+                    # at most the pressure of a wall. Otherwise the pile's
+                    # pressure blasts a thin neighbour (-3.7 m/s within 0.14 s
+                    # beside a 1 m cliff). The held cell feels the Riemann
+                    # pressure, which may set it moving.
+                    right = min(right, wall_momentum_flux(h_r, -vn_r, g_r))
+                elif holds_r:
+                    left = min(left, wall_momentum_flux(h_l, vn_l, g_l))
+                if mass == 0.0:
+                    # A dry side that receives no mass receives no momentum.
+                    if dry_l:
+                        left = 0.0
+                    if dry_r:
+                        right = 0.0
                 face_mass[r, c] = mass
                 face_left[r, c] = left
                 face_right[r, c] = right

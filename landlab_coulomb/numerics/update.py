@@ -118,10 +118,9 @@ def _finish_cell(
         if curvature:
             ui = in_u[r, c]
             vi = in_v[r, c]
-            curv = (
-                bed_dxx[r, c] * ui * ui
-                + 2.0 * bed_dxy[r, c] * ui * vi
-                + bed_dyy[r, c] * vi * vi
+            # x and y terms as a pair, so that transposition is exact.
+            curv = (bed_dxx[r, c] * ui * ui + bed_dyy[r, c] * vi * vi) + (
+                2.0 * bed_dxy[r, c] * ui * vi
             )
         decel = coulomb_deceleration(
             u_star, v_star, bed_dx[r, c], bed_dy[r, c], cos_theta[r, c],

@@ -1,0 +1,404 @@
+"""Ready-made scenes for :class:`~landlab_coulomb.CoulombMixtureFlow`.
+
+A scene is a :class:`~landlab.RasterModelGrid` that carries the two fields the
+component needs, ``topographic__elevation`` (the bed) and
+``mass_flow__thickness`` (the release, as vertical thickness), and whose
+boundary conditions are already set.
+
+* :func:`synthetic_valley` builds a deterministic mountain valley with a debris
+  flow release near its head.
+* :func:`msh2021` loads the December 2021 landslide and debris flow near Mount
+  St. Helens, Washington, from the Landlab tutorial data.
+"""
+
+import os
+from pathlib import Path
+
+import numpy as np
+from landlab import RasterModelGrid
+from landlab.io import esri_ascii
+from scipy.ndimage import distance_transform_edt
+
+__all__ = ["find_data_dir", "msh2021", "synthetic_valley"]
+
+#: Environment variable naming a data folder (the one that holds ``msh2021/``).
+DATA_ENV_VAR = "LANDLAB_COULOMB_DATA"
+
+_NODATA = -9999.0
+
+_MSH2021_FILES = {
+    "dem": "pre_runout_DEM.asc",
+    "polygon": "landslide_polygon.asc",
+    "depth": "landslide_depth.asc",
+    "difference": "DEM_of_Difference.asc",
+}
+
+
+# Seed of the roughness of synthetic_valley: the terrain is the same every time.
+_ROUGHNESS_SEED = 2001
+
+
+def _roughness(x, y, rms, seed=_ROUGHNESS_SEED, waves=32):
+    """Smooth, isotropic-looking bumps of root-mean-square height ``rms``.
+
+    A sum of plane waves with wavelengths from 60 m to 600 m, amplitudes
+    growing with wavelength (a red spectrum) and directions and phases drawn
+    from a generator with a fixed seed.
+    """
+    rng = np.random.default_rng(seed)
+    wavelength = np.geomspace(60.0, 600.0, waves)
+    amplitude = wavelength / np.sqrt(0.5 * np.sum(wavelength**2))
+    direction = rng.uniform(0.0, np.pi, waves)
+    phase = rng.uniform(0.0, 2.0 * np.pi, waves)
+    bumps = np.zeros_like(x)
+    terms = zip(amplitude, 2.0 * np.pi / wavelength, direction, phase, strict=True)
+    for a, k, theta, p in terms:
+        bumps += a * np.sin(k * (x * np.cos(theta) + y * np.sin(theta)) + p)
+    return rms * bumps
+
+
+def _smooth_step(x, center, width):
+    """Go smoothly from 1 (``x << center``) to 0 (``x >> center``)."""
+    return 0.5 * (1.0 - np.tanh((x - center) / width))
+
+
+def _integral_of_smooth_step(x, center, width):
+    """An antiderivative of :func:`_smooth_step` in ``x``, free of overflow."""
+    a = (x - center) / width
+    log_cosh = np.logaddexp(a, -a) - np.log(2.0)
+    return 0.5 * (x - width * log_cosh)
+
+
+def synthetic_valley(
+    spacing=10.0,
+    length=2500.0,
+    width=1500.0,
+    upper_slope=32.0,
+    fan_slope=3.0,
+    slope_break=900.0,
+    break_width=300.0,
+    wall_slope=0.55,
+    fan_wall_slope=0.03,
+    floor_width=30.0,
+    meander_amplitude=60.0,
+    meander_wavelength=1800.0,
+    roughness=1.0,
+    release_x=250.0,
+    release_thickness=10.0,
+    release_length=300.0,
+    release_width=130.0,
+    outlet_elevation=100.0,
+):
+    """A synthetic mountain valley with a debris-flow release near its head.
+
+    The valley runs along ``x``, from its head at ``x = 0`` down to a gentle fan
+    at ``x = length``. Its long profile is concave: the slope of the channel
+    floor is ``upper_slope`` in the upper part and eases smoothly (a ``tanh``
+    over ``break_width`` around ``slope_break``) to ``fan_slope`` on the fan.
+    Across the valley the bed rises from a rounded floor (about
+    ``floor_width`` wide) with side slope ``wall_slope`` (a V/U shape); the
+    walls flatten to ``fan_wall_slope`` on the fan, so the valley opens out. The
+    centreline bends gently (a sine of ``meander_amplitude``). A smooth,
+    deterministic roughness of root-mean-square height ``roughness`` is added: a
+    sum of plane waves, 60 m to 600 m long, whose directions and phases come
+    from a random generator with a fixed seed.
+
+    The release is a smooth lens, ``release_thickness`` thick at its centre,
+    ``release_length`` long along the valley and ``release_width`` wide,
+    centred on the channel at ``x = release_x``. Its thickness is
+    ``T (1 - r**2)**2`` with ``r`` the elliptical radius, so the volume is about
+    ``pi/12 * T * release_length * release_width`` (about 1.0e5 m3 with the
+    defaults).
+
+    Boundaries: the head (left edge) and both sides (top and bottom edges) are
+    closed walls; the downstream end (right edge) is open, so material that
+    reaches it leaves the grid (and is counted by
+    :attr:`CoulombMixtureFlow.outflow_volume`). With the default friction of
+    the demo (``bed_friction_angle=30``, ``pore_pressure_ratio=0.55``) the
+    deposit stops on the fan, well inside the grid.
+
+    Parameters
+    ----------
+    spacing : float, optional
+        Node spacing (m). The grid has ``round(width / spacing)`` rows and
+        ``round(length / spacing)`` columns, so the terrain does not depend on
+        the resolution.
+    length, width : float, optional
+        Extent of the scene along and across the valley (m).
+    upper_slope, fan_slope : float, optional
+        Slope of the channel floor (degrees) at the head and on the fan.
+    slope_break, break_width : float, optional
+        Where (m from the head) and over what distance (m) the floor slope goes
+        from ``upper_slope`` to ``fan_slope``.
+    wall_slope, fan_wall_slope : float, optional
+        Gradient (m/m) of the valley walls in the upper valley and on the fan.
+    floor_width : float, optional
+        Width scale (m) of the rounded valley floor.
+    meander_amplitude, meander_wavelength : float, optional
+        Lateral excursion (m) and wavelength (m) of the valley centreline.
+    roughness : float, optional
+        Root-mean-square height (m) of the deterministic bed roughness.
+    release_x : float, optional
+        Distance (m) of the release centre from the head.
+    release_thickness : float, optional
+        Largest vertical thickness of the release (m).
+    release_length, release_width : float, optional
+        Extent of the release lens along and across the valley (m).
+    outlet_elevation : float, optional
+        Elevation of the channel floor at the downstream end (m).
+
+    Returns
+    -------
+    RasterModelGrid
+        Grid with ``topographic__elevation`` and ``mass_flow__thickness`` at
+        nodes.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from landlab_coulomb.scenes import synthetic_valley
+    >>> grid = synthetic_valley(spacing=50.0)
+    >>> grid.shape
+    (30, 50)
+    >>> z = grid.at_node["topographic__elevation"].reshape(grid.shape)
+    >>> bool(z[15, 0] > z[15, -1])
+    True
+    >>> volume = grid.at_node["mass_flow__thickness"].sum() * grid.dx * grid.dy
+    >>> bool(5e4 < volume < 2e5)
+    True
+
+    The head and the sides are closed, the downstream edge is open.
+
+    >>> from landlab import NodeStatus
+    >>> bool(np.all(grid.status_at_node[grid.nodes_at_left_edge] == NodeStatus.CLOSED))
+    True
+    >>> bool(np.all(grid.status_at_node[grid.nodes_at_top_edge] == NodeStatus.CLOSED))
+    True
+    >>> right = grid.nodes_at_right_edge[1:-1]
+    >>> bool(np.all(grid.status_at_node[right] == NodeStatus.FIXED_VALUE))
+    True
+    """
+    spacing = float(spacing)
+    if not spacing > 0.0:
+        raise ValueError(f"spacing: must be > 0, not {spacing!r}")
+    nrows = int(round(width / spacing))
+    ncols = int(round(length / spacing))
+    if nrows < 5 or ncols < 5:
+        raise ValueError(
+            f"spacing: {spacing} m leaves fewer than 5 rows or columns on a "
+            f"{length} m x {width} m scene"
+        )
+    grid = RasterModelGrid((nrows, ncols), xy_spacing=spacing)
+    x = grid.x_of_node
+    y = grid.y_of_node
+    x_end = x.max()
+
+    # Long profile: the floor slope eases from upper_slope to fan_slope.
+    s_top = np.tan(np.radians(upper_slope))
+    s_fan = np.tan(np.radians(fan_slope))
+
+    def height_above_outlet(distance):
+        return s_fan * distance + (s_top - s_fan) * _integral_of_smooth_step(
+            distance, slope_break, break_width
+        )
+
+    floor = outlet_elevation + height_above_outlet(x_end) - height_above_outlet(x)
+
+    # Cross-section: a rounded V whose walls flatten on the fan.
+    centre = 0.5 * y.max() + meander_amplitude * np.sin(
+        2.0 * np.pi * x / meander_wavelength
+    )
+    across = y - centre
+    walls = fan_wall_slope + (wall_slope - fan_wall_slope) * _smooth_step(
+        x, slope_break + break_width, break_width
+    )
+    valley = walls * (np.sqrt(across**2 + floor_width**2) - floor_width)
+
+    bumps = _roughness(x, y, roughness)
+    grid.add_field(
+        "topographic__elevation",
+        floor + valley + bumps,
+        at="node",
+        units="m",
+    )
+
+    # Release: a smooth lens on the channel near the head.
+    release_centre = 0.5 * y.max() + meander_amplitude * np.sin(
+        2.0 * np.pi * release_x / meander_wavelength
+    )
+    r2 = ((x - release_x) / (0.5 * release_length)) ** 2 + (
+        (y - release_centre) / (0.5 * release_width)
+    ) ** 2
+    thickness = release_thickness * np.clip(1.0 - r2, 0.0, None) ** 2
+    thickness[grid.boundary_nodes] = 0.0
+    grid.add_field("mass_flow__thickness", thickness, at="node", units="m")
+
+    # Closed head and sides, open downstream end (right, top, left, bottom).
+    grid.set_closed_boundaries_at_grid_edges(False, True, True, True)
+    return grid
+
+
+def find_data_dir(data_dir=None):
+    """The folder that holds the scene data (the one with ``msh2021/`` in it).
+
+    Looked up in this order: the ``data_dir`` argument; the environment
+    variable ``LANDLAB_COULOMB_DATA``; ``shared/data`` beside the repository
+    (``<repository>/../shared/data``, where a checkout keeps its shared data).
+
+    Parameters
+    ----------
+    data_dir : str or path, optional
+        A folder to use instead of searching.
+
+    Returns
+    -------
+    pathlib.Path
+        The data folder.
+
+    Raises
+    ------
+    FileNotFoundError
+        If no candidate folder exists.
+
+    Examples
+    --------
+    >>> from landlab_coulomb.scenes import find_data_dir
+    >>> find_data_dir("/no/such/folder")
+    Traceback (most recent call last):
+    ...
+    FileNotFoundError: no scene data folder: tried /no/such/folder ...
+    """
+    if data_dir is not None:
+        candidates = [Path(data_dir)]
+    else:
+        candidates = []
+        if os.environ.get(DATA_ENV_VAR):
+            candidates.append(Path(os.environ[DATA_ENV_VAR]))
+        candidates.append(
+            Path(__file__).resolve().parents[1] / ".." / "shared" / "data"
+        )
+    for candidate in candidates:
+        if candidate.is_dir():
+            return candidate.resolve()
+    tried = ", ".join(str(c) for c in candidates)
+    raise FileNotFoundError(
+        f"no scene data folder: tried {tried} (pass data_dir, or set "
+        f"{DATA_ENV_VAR} to the folder that holds msh2021/)"
+    )
+
+
+def _msh2021_folder(folder):
+    """The folder with the msh2021 files: ``folder/msh2021`` or ``folder``."""
+    for candidate in (folder / "msh2021", folder):
+        if all((candidate / name).is_file() for name in _MSH2021_FILES.values()):
+            return candidate
+    missing = [
+        name
+        for name in _MSH2021_FILES.values()
+        if not (folder / "msh2021" / name).is_file()
+    ]
+    raise FileNotFoundError(
+        f"msh2021 data not found in {folder / 'msh2021'} "
+        f"(missing: {', '.join(missing)})"
+    )
+
+
+def _read_ascii(path, name, grid=None):
+    """Read an ESRI ASCII grid onto the nodes of ``grid`` (a new grid if None)."""
+    with open(path) as stream:
+        return esri_ascii.load(stream, at="node", name=name, out=grid)
+
+
+def msh2021(data_dir=None):
+    """The December 2021 landslide and debris flow near Mount St. Helens, WA.
+
+    A retrogressive enlargement of a 2009 landslide scar ran about 780 m down
+    the 2009 path (about 237 m of drop, ``H/L`` about 0.30), was checked by two
+    forest-road fills and stopped at the river valley. The grids are 80
+    columns by 122 rows of 10 m cells.
+
+    The release is the 30 source cells of ``landslide_polygon.asc``: the flow
+    thickness there is minus ``landslide_depth.asc`` (about 22,500 m3 in all),
+    and the bed under it is the pre-event DEM plus that (negative) depth, so
+    that bed plus thickness is the pre-event surface. The DEM's NODATA nodes
+    (its last column) are closed; the rest of the perimeter is open. In the
+    other grids NODATA means "outside the source" or "unchanged" and is read as
+    0.
+
+    Besides ``topographic__elevation`` (the lowered bed) and
+    ``mass_flow__thickness`` (the release), the grid carries
+    ``landslide__source`` (1 at the source cells, else 0) and
+    ``observed__elevation_change`` (the DEM of Difference, after minus before,
+    m; 0 where unchanged), both at nodes.
+
+    Parameters
+    ----------
+    data_dir : str or path, optional
+        Data folder holding ``msh2021/`` (or the ``msh2021`` folder itself).
+        Found by :func:`find_data_dir` when omitted.
+
+    Returns
+    -------
+    RasterModelGrid
+        The scene.
+
+    Raises
+    ------
+    FileNotFoundError
+        If the data cannot be found.
+
+    Notes
+    -----
+    The data are the Landlab MassWastingRunout tutorial data (repository
+    ``landlab/landlab``, folder ``docs/source/tutorials/mass_wasting_runout/``,
+    MIT licence). The event and the MassWastingRunout model calibrated on it
+    are described in Keck, J., Istanbulluoglu, E., Campforts, B., Tucker, G., &
+    Horner-Devine, A. (2024), A landslide runout model for sediment
+    transport, landscape evolution, and hazard assessment applications, Earth
+    Surface Dynamics, 12, 1165-1191, https://doi.org/10.5194/esurf-12-1165-2024.
+
+    Examples
+    --------
+    The data live outside the package; without them this example only checks
+    that loading fails cleanly.
+
+    >>> from landlab_coulomb.scenes import msh2021
+    >>> try:
+    ...     grid = msh2021()
+    ... except FileNotFoundError:
+    ...     grid = None
+    >>> grid is None or grid.shape == (122, 80)
+    True
+    >>> grid is None or int(grid.at_node["landslide__source"].sum()) == 30
+    True
+    """
+    folder = _msh2021_folder(find_data_dir(data_dir))
+
+    grid = _read_ascii(folder / _MSH2021_FILES["dem"], "topographic__elevation")
+    fields = {}
+    for key, name in (
+        ("polygon", "landslide__source"),
+        ("depth", "landslide__depth"),
+        ("difference", "observed__elevation_change"),
+    ):
+        _read_ascii(folder / _MSH2021_FILES[key], name, grid=grid)
+        values = grid.at_node[name]
+        values[values == _NODATA] = 0.0
+        fields[name] = values
+
+    z = grid.at_node["topographic__elevation"]
+    grid.set_nodata_nodes_to_closed(z, _NODATA)
+    closed = z == _NODATA
+    # The solver never reads closed nodes; give them their nearest valid
+    # elevation so that hillshades and file viewers see no -9999 cliff.
+    _, (rows, cols) = distance_transform_edt(
+        closed.reshape(grid.shape), return_indices=True
+    )
+    z[closed] = z.reshape(grid.shape)[rows, cols].reshape(-1)[closed]
+
+    source = (fields["landslide__source"] > 0) & ~closed
+    thickness = np.where(source, -fields["landslide__depth"], 0.0)
+    z += np.where(source, fields["landslide__depth"], 0.0)
+    grid.at_node.pop("landslide__depth")
+    grid.add_field("mass_flow__thickness", thickness, at="node", units="m")
+    return grid
