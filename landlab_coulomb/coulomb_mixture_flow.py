@@ -112,13 +112,14 @@ class CoulombMixtureFlow(Component):
 
     Examples
     --------
-    A 2 m thick block on flat ground with a 20 degree bed friction angle
-    collapses and stops; no material is lost.
+    A 2 m thick block on flat ground with a 20 degree bed friction angle, inside
+    walls, collapses and stops; no material is lost.
 
     >>> import numpy as np
     >>> from landlab import RasterModelGrid
     >>> from landlab_coulomb import CoulombMixtureFlow
     >>> grid = RasterModelGrid((20, 20), xy_spacing=1.0)
+    >>> grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
     >>> _ = grid.add_zeros("topographic__elevation", at="node")
     >>> h = grid.add_zeros("mass_flow__thickness", at="node")
     >>> h[(abs(grid.x_of_node - 9.5) < 3) & (abs(grid.y_of_node - 9.5) < 3)] = 2.0

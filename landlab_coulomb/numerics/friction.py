@@ -56,7 +56,8 @@ def project_velocity(u, v, dt, deceleration):
 
     Examples
     --------
-    >>> project_velocity(3.0, 4.0, 1.0, 2.0)
+    >>> u, v = project_velocity(3.0, 4.0, 1.0, 2.0)
+    >>> round(u, 12), round(v, 12)
     (1.8, 2.4)
     >>> project_velocity(0.3, 0.4, 1.0, 2.0)
     (0.0, 0.0)
