@@ -90,7 +90,11 @@ def measure_throughput(n, repeats, steps):
         for (order, threads), values in samples.items():
             numba.set_num_threads(threads)
             grid, flow = flows[order]
-            wet = int(np.count_nonzero(grid.at_node["mass_flow__thickness"][grid.core_nodes] > 0))
+            wet = int(
+                np.count_nonzero(
+                    grid.at_node["mass_flow__thickness"][grid.core_nodes] > 0
+                )
+            )
             before = flow.substep_count
             wall = time_steps(flow, steps)
             values.append(wet * (flow.substep_count - before) / wall)
@@ -131,10 +135,14 @@ def measure_dem_ratio(small, large, repeats, duration):
 def plot(results, path):
     fig, (left, right) = plt.subplots(1, 2, figsize=(10, 4))
     labels = list(results["throughput"])
-    values = [results["throughput"][k]["median_cell_updates_per_s"] / 1e6 for k in labels]
+    values = [
+        results["throughput"][k]["median_cell_updates_per_s"] / 1e6 for k in labels
+    ]
     left.bar(labels, values, color=["#8da0cb", "#66c2a5", "#8da0cb", "#66c2a5"])
     left.axhline(4.0, color="k", ls="--", lw=1, label="target, order 2, 1 thread")
-    left.axhspan(1.0, 1.7, color="tab:red", alpha=0.15, label="D-Claw order 2 (1 thread)")
+    left.axhspan(
+        1.0, 1.7, color="tab:red", alpha=0.15, label="D-Claw order 2 (1 thread)"
+    )
     left.set_ylabel("M cell-updates / s (median)")
     left.set_title(f"Fully wet {results['grid']}x{results['grid']} scene")
     left.tick_params(axis="x", rotation=30)
@@ -176,7 +184,9 @@ def main(argv=None):
     plot(results, RESULTS / f"throughput{suffix}.png")
     for key, value in t.items():
         print(f"{key}: {value['median_cell_updates_per_s'] / 1e6:.2f} M cell-updates/s")
-    print(f"2 threads / 1 thread (order 2): {results['two_over_one_thread_order2']:.2f}")
+    print(
+        f"2 threads / 1 thread (order 2): {results['two_over_one_thread_order2']:.2f}"
+    )
     print(
         f"DEM {large}^2 / {small}^2 wall-time ratio: "
         f"{results['dem_ratio']['ratio_large_over_small']:.2f}"

@@ -690,18 +690,6 @@ def test_lambda_bounded_on_rough_terrain(seed, boundary, mode, diffusivity):
         assert lam.min() >= 0.0 and lam.max() <= 1.0 + 1e-12
 
 
-_DRY_NEIGHBOUR_SLOPE = (
-    "the MUSCL limiter of the transported scalar (and of u, v) uses a dry "
-    "neighbour's value, 0, as data: a wet cell with lambda = 0.2 beside a wet "
-    "cell with 0.6 and a dry cell gets slope minmod(-0.4, -0.2) = -0.2, so the "
-    "mass it sends into the dry cell carries lambda = 0.1 (and the next one "
-    "0.05): new minima at the front (0.115 and 0.05 after one step), where all "
-    "material has lambda in [0.2, 0.6]. A dry neighbour should not be used in "
-    "the scalar's slope (as the free surface already uses the bed difference)"
-)
-
-
-@pytest.mark.xfail(strict=True, reason=_DRY_NEIGHBOUR_SLOPE)
 def test_ratio_transport_front_has_no_new_minimum():
     """Minimal reproducer, one row behind walls on flat ground, phi = 0, "ratio"
     transport: W (H 1 m, lambda 0.6, at rest) | C (H 1 m, lambda 0.2, u = -1
@@ -1129,17 +1117,6 @@ def test_curvature_has_no_effect_on_an_exact_plane(sx, sy):
         assert np.array_equal(a, b)
 
 
-_PLANE_HESSIAN = (
-    "bed_geometry's second differences of a plane's elevations are round-off, "
-    "not 0, when the elevations are not exact binary fractions (|b_xx| up to "
-    "5e-15 1/m on tan(25 deg)), so curvature=True multiplies the friction by "
-    "1 + O(1e-16) and the run differs from curvature=False: max |du| = 7e-14 "
-    "m/s on 20 deg, 2e-6 m/s on 25 deg at azimuth 30 (amplified through the "
-    "Coulomb stop)"
-)
-
-
-@pytest.mark.xfail(strict=True, reason=_PLANE_HESSIAN)
 @pytest.mark.parametrize(
     ("theta", "azimuth"), [(20.0, 0.0), (25.0, 30.0)], ids=["20-az0", "25-az30"]
 )

@@ -99,11 +99,15 @@ def _slopes_one_cell(
     )
     slope_eta[direction, r, c] = minmod(back, ahead)
     slope_h[direction, r, c] = _limited(thickness, r, c, rm, cm, rp, cp, use_m, use_p)
-    slope_u[direction, r, c] = _limited(u, r, c, rm, cm, rp, cp, use_m, use_p)
-    slope_v[direction, r, c] = _limited(v, r, c, rm, cm, rp, cp, use_m, use_p)
+    # A dry neighbour's velocity and scalars are no data: using them as zeros
+    # would create new extrema at the front.
+    wet_m = use_m and thickness[rm, cm] > dry_thickness
+    wet_p = use_p and thickness[rp, cp] > dry_thickness
+    slope_u[direction, r, c] = _limited(u, r, c, rm, cm, rp, cp, wet_m, wet_p)
+    slope_v[direction, r, c] = _limited(v, r, c, rm, cm, rp, cp, wet_m, wet_p)
     for k in range(scalars.shape[0]):
         slope_s[direction, k, r, c] = _limited(
-            scalars[k], r, c, rm, cm, rp, cp, use_m, use_p
+            scalars[k], r, c, rm, cm, rp, cp, wet_m, wet_p
         )
 
 

@@ -74,6 +74,10 @@ def copy_to_ghosts(array2d, ghost, twin):
         flat[ghost[k]] = flat[twin[k]]
 
 
+# Relative size below which a second difference of elevations is round-off.
+_PLANE_ROUND_OFF = 64.0 * np.finfo(np.float64).eps
+
+
 @njit(cache=True, inline="always", error_model="numpy")
 def _usable(r, c, kinds):
     nrows, ncols = kinds.shape
@@ -89,7 +93,12 @@ def _derivative(bed, kinds, r, c, dr, dc, spacing):
     if back and ahead:
         lo = bed[r - dr, c - dc]
         hi = bed[r + dr, c + dc]
-        return 0.5 * (hi - lo) / spacing, (hi - 2.0 * centre + lo) / spacing**2
+        second = (hi - 2.0 * centre) + lo
+        # On a plane the second difference is round-off of the elevations: snap
+        # it to zero so that curvature=True is exactly curvature=False there.
+        if abs(second) <= _PLANE_ROUND_OFF * max(abs(lo), abs(hi)):
+            second = 0.0
+        return 0.5 * (hi - lo) / spacing, second / spacing**2
     if ahead:
         return (bed[r + dr, c + dc] - centre) / spacing, 0.0
     if back:
@@ -127,10 +136,14 @@ def bed_geometry(bed, kinds, dx, dy, region, geom):
                 and _usable(r - 1, c + 1, kinds)
                 and _usable(r - 1, c - 1, kinds)
             ):
-                cross = (
-                    (bed[r + 1, c + 1] - bed[r + 1, c - 1])
-                    - (bed[r - 1, c + 1] - bed[r - 1, c - 1])
-                ) / (4.0 * dx * dy)
+                ne, nw = bed[r + 1, c + 1], bed[r + 1, c - 1]
+                se, sw = bed[r - 1, c + 1], bed[r - 1, c - 1]
+                cross = (ne - nw) - (se - sw)
+                # Round-off of a plane's elevations, as for the second differences.
+                scale = max(max(abs(ne), abs(nw)), max(abs(se), abs(sw)))
+                if abs(cross) <= _PLANE_ROUND_OFF * scale:
+                    cross = 0.0
+                cross /= 4.0 * dx * dy
             bed_dxy[r, c] = cross
             cos_theta[r, c] = 1.0 / math.sqrt(1.0 + (gx * gx + gy * gy))
 
