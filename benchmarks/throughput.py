@@ -109,15 +109,24 @@ def measure_throughput(n, repeats, steps):
 
 
 def measure_dem_ratio(small, large, repeats, duration):
-    """Median wall time of the same slide for `duration` s on two DEM sizes."""
+    """Median wall time of the same slide for `duration` s on two DEM sizes.
+
+    Each grid is built once; every repeat restores the release and makes a new
+    component (neither is timed).
+    """
+    grids = {n: slide_scene(n) for n in (small, large)}
+    releases = {n: g.at_node["mass_flow__thickness"].copy() for n, g in grids.items()}
     walls = {small: [], large: []}
     for _ in range(repeats):
         for n in (small, large):
-            grid = slide_scene(n)
+            grid = grids[n]
+            for name in list(grid.at_node):
+                if name.startswith("mass_flow__") and name != "mass_flow__thickness":
+                    grid.at_node.pop(name)
+            grid.at_node["mass_flow__thickness"][:] = releases[n]
             flow = CoulombMixtureFlow(
                 grid, bed_friction_angle=20.0, earth_pressure="hydrostatic"
             )
-            flow.run_one_step(1e-3)  # compile outside the timing
             start = time.perf_counter()
             flow.run_one_step(duration)
             walls[n].append(time.perf_counter() - start)
