@@ -154,14 +154,14 @@ def face_fluxes(
                         # stable pile.
                         left = own_l
                         right = own_r
-                elif holds_l:
+                elif holds_l and not dry_l:
                     # A held cell is rigid for its moving neighbour, which feels
                     # at most the pressure of a wall. Otherwise the pile's
                     # pressure blasts a thin neighbour (-3.7 m/s within 0.14 s
                     # beside a 1 m cliff). The held cell feels the Riemann
                     # pressure, which may set it moving.
                     right = min(right, wall_momentum_flux(h_r, -vn_r, g_r))
-                elif holds_r:
+                elif holds_r and not dry_r:
                     left = min(left, wall_momentum_flux(h_l, vn_l, g_l))
                 if mass == 0.0:
                     # A dry side that receives no mass receives no momentum.
