@@ -691,9 +691,9 @@ class CoulombMixtureFlow(Component):
             self._state0, state_in, state_out, self._kinds, self._factor,
             self._faces[0], self._face_scalars[0], self._faces[1],
             self._face_scalars[1], self._slopes[0], self._slopes[1],
-            self._static_gravity, self._coulomb, self._geom,
-            self._viscosity, self._pressure_mode,
-            self._density, self._diffusivity, self._g, self._dry_thickness,
+            self._static_gravity, self._coulomb, self._tan_bed_friction,
+            self._geom, self._viscosity, self._pressure_mode, self._density,
+            self._diffusivity, self._first_term, self._g, self._dry_thickness,
             self._dx, self._dy, region, self._max_thickness, self._max_speed,
         )  # fmt: skip
         self._copy_to_ghosts(*state_out)

@@ -865,15 +865,6 @@ def test_liquefied_limit_is_ritter(mode):
     assert abs(l1 - l1_free) < 5e-4, (l1, l1_free)
 
 
-_NEWLY_WETTED = (
-    "a cell that is dry at the start of a stage is projected with the Coulomb "
-    "coefficient of its own dry state, (1 - 0) tan(phi_bed) = 0.577, not with "
-    "the lambda = 1 of the material that arrives (137 times in 5 s), so the "
-    "front is braked: max |dH| = 9.8e-6 m and max |du| = 4.3e-3 m/s against "
-    "the frictionless run (ratio transport), L1 changed by 2e-6"
-)
-
-
 @pytest.mark.parametrize(
     "bed",
     [
@@ -881,7 +872,6 @@ _NEWLY_WETTED = (
         pytest.param(
             0.0,
             id="dry-bed",
-            marks=pytest.mark.xfail(strict=True, reason=_NEWLY_WETTED),
         ),
     ],
 )

@@ -16,6 +16,7 @@ from numba import njit, prange
 
 from . import CLOSED, CORE, GHOST, OPEN
 from .friction import coulomb_deceleration, project_velocity
+from .reconstruction import pore_pressure_ratio
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
@@ -109,7 +110,9 @@ def _finish_cell(
     curvature, gravity, dry_thickness, dx, dy, update_maxima,
     max_thickness, max_speed, out_u, out_v,
 ):  # fmt: skip
-    """Basal Coulomb friction by projection; returns (moving, CFL rate)."""
+    """Basal Coulomb friction by projection; returns (moving, CFL rate).
+
+    ``coulomb`` is this cell's (1 - lambda) tan(phi_bed)."""
     bed_dx, bed_dy, bed_dxx, bed_dyy, bed_dxy, cos_theta = geom
     u_new = 0.0
     v_new = 0.0
@@ -124,7 +127,7 @@ def _finish_cell(
             )
         decel = coulomb_deceleration(
             u_star, v_star, bed_dx[r, c], bed_dy[r, c], cos_theta[r, c],
-            coulomb[r, c], g0, curv, gravity,
+            coulomb, g0, curv, gravity,
         )  # fmt: skip
         u_new, v_new = project_velocity(u_star, v_star, dt_project, decel)
     out_u[r, c] = u_new
@@ -149,8 +152,8 @@ def stage_update(
     a0, a1, dt, order, curvature, last, update_maxima,
     base, state_in, state_out, kinds, factor,
     faces_x, scalar_x, faces_y, scalar_y,
-    slope_h, slope_eta, static_gravity, coulomb, geom,
-    viscosity, pressure_mode, density, diffusivity,
+    slope_h, slope_eta, static_gravity, coulomb, tan_bed_friction, geom,
+    viscosity, pressure_mode, density, diffusivity, first_term,
     gravity, dry_thickness, dx, dy, region, max_thickness, max_speed,
 ):  # fmt: skip
     """One stage on the core cells of the region.
@@ -284,8 +287,16 @@ def stage_update(
 
             u_star = qx / h_out if h_out > dry_thickness else 0.0
             v_star = qy / h_out if h_out > dry_thickness else 0.0
+            friction = coulomb[r, c]
+            if ns > 0 and h_in <= dry_thickness:
+                # A cell wetted in this stage has the friction of the material
+                # that arrived, not of its dry state (lambda = 0).
+                lam = pore_pressure_ratio(
+                    out_s, r, c, out_h, g0, pressure_mode, density, first_term
+                )
+                friction = (1.0 - lam) * tan_bed_friction[r, c]
             moving, rate = _finish_cell(
-                r, c, h_out, u_star, v_star, a1 * dt, in_u, in_v, geom, coulomb, g0,
+                r, c, h_out, u_star, v_star, a1 * dt, in_u, in_v, geom, friction, g0,
                 curvature, gravity, dry_thickness, dx, dy, update_maxima,
                 max_thickness, max_speed, out_u, out_v,
             )  # fmt: skip

@@ -687,7 +687,7 @@ def _stage(a0, a1, dt, order, base, state_in, state_out, kinds, sl, fx, fy, fact
         a0, a1, dt, order, True, False, False, base, state_in, state_out,
         kinds, factor, (fx.mass, fx.left, fx.right, fx.tangential), fx.scalar,
         (fy.mass, fy.left, fy.right, fy.tangential), fy.scalar, sl.h, sl.eta,
-        sl.g0, sl.coulomb, geom, 0.0, False, 2000.0, 0.0, G, 1e-6,
+        sl.g0, sl.coulomb, zeros, geom, 0.0, False, 2000.0, 0.0, False, G, 1e-6,
         1.0, 1.0, (0, shape[0], 0, shape[1]), zeros.copy(), zeros.copy(),
     )  # fmt: skip
 
