@@ -58,6 +58,16 @@ def _limited(values, r, c, rm, cm, rp, cp, use_m, use_p):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def _zero_slopes(direction, r, c, slope_h, slope_eta, slope_u, slope_v, slope_s):
+    slope_h[direction, r, c] = 0.0
+    slope_eta[direction, r, c] = 0.0
+    slope_u[direction, r, c] = 0.0
+    slope_v[direction, r, c] = 0.0
+    for k in range(slope_s.shape[1]):
+        slope_s[direction, k, r, c] = 0.0
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def _slopes_one_cell(
     r,
     c,
@@ -84,12 +94,7 @@ def _slopes_one_cell(
     if thickness[r, c] <= dry_thickness:
         # A dry cell is flat inside: its faces keep its own bed elevation, so a
         # dry bank above a lake never dips below the shoreline (lake at rest).
-        slope_eta[direction, r, c] = 0.0
-        slope_h[direction, r, c] = 0.0
-        slope_u[direction, r, c] = 0.0
-        slope_v[direction, r, c] = 0.0
-        for k in range(scalars.shape[0]):
-            slope_s[direction, k, r, c] = 0.0
+        _zero_slopes(direction, r, c, slope_h, slope_eta, slope_u, slope_v, slope_s)
         return
     back = (
         -_eta_difference(r, c, rm, cm, thickness, bed, dry_thickness) if use_m else 0.0
@@ -158,12 +163,7 @@ def compute_slopes(
             kind = kinds[r, c]
             if kind == CLOSED or kind == OPEN:
                 for d in range(2):
-                    slope_h[d, r, c] = 0.0
-                    slope_eta[d, r, c] = 0.0
-                    slope_u[d, r, c] = 0.0
-                    slope_v[d, r, c] = 0.0
-                    for k in range(scalars.shape[0]):
-                        slope_s[d, k, r, c] = 0.0
+                    _zero_slopes(d, r, c, slope_h, slope_eta, slope_u, slope_v, slope_s)
                 static_gravity[r, c] = gravity
                 ratio[r, c] = 0.0
                 coulomb[r, c] = 0.0
