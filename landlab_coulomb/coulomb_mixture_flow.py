@@ -314,16 +314,14 @@ class CoulombMixtureFlow(Component):
             )
         self._order = int(order)
         self._curvature = bool(curvature)
-        self._earth_pressure = earth_pressure
         self._pressure_mode = pore_pressure_transport == "pressure"
         self._first_term = pore_pressure_diffusion == "first_term"
         self._drag_coefficient = (
             3.0 * self._fluid_volume_fraction * self._fluid_viscosity / self._density
         )
-        viscous = lateral_viscous_stress and self._fluid_volume_fraction > 0.0
         self._viscosity = (
             self._fluid_volume_fraction * self._fluid_viscosity / self._density
-            if viscous
+            if lateral_viscous_stress
             else 0.0
         )
 
