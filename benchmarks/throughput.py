@@ -161,7 +161,9 @@ def plot(results, path):
     walls = [dem["median_wall_s"][str(n)] for n in sizes]
     right.bar([f"{n}x{n}" for n in sizes], walls, color="#fc8d62")
     right.set_ylabel("wall time of the same slide (s, median)")
-    right.set_title(f"Cost follows the flow: ratio {dem['ratio_large_over_small']:.2f}")
+    right.set_title(
+        f"Cost follows the flow (1 thread): ratio {dem['ratio_large_over_small']:.2f}"
+    )
     fig.tight_layout()
     fig.savefig(path, dpi=120)
 
@@ -180,8 +182,14 @@ def main(argv=None):
         "numba_threads_available": numba.config.NUMBA_NUM_THREADS,
         "grid": n,
         "throughput": measure_throughput(n, repeats, steps),
-        "dem_ratio": measure_dem_ratio(small, large, repeats, duration),
     }
+    for threads in (1, 2):
+        numba.set_num_threads(threads)
+        results[f"dem_ratio_threads{threads}"] = measure_dem_ratio(
+            small, large, repeats, duration
+        )
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    results["dem_ratio"] = results["dem_ratio_threads1"]
     t = results["throughput"]
     results["two_over_one_thread_order2"] = (
         t["order2_threads2"]["median_cell_updates_per_s"]
@@ -196,10 +204,12 @@ def main(argv=None):
     print(
         f"2 threads / 1 thread (order 2): {results['two_over_one_thread_order2']:.2f}"
     )
-    print(
-        f"DEM {large}^2 / {small}^2 wall-time ratio: "
-        f"{results['dem_ratio']['ratio_large_over_small']:.2f}"
-    )
+    for threads in (1, 2):
+        ratio = results[f"dem_ratio_threads{threads}"]["ratio_large_over_small"]
+        print(
+            f"DEM {large}^2 / {small}^2 wall-time ratio, {threads} thread(s): "
+            f"{ratio:.2f}"
+        )
 
 
 if __name__ == "__main__":
