@@ -9,31 +9,10 @@ import math
 import numba
 import numpy as np
 import pytest
+from conftest import smooth_noise
 from landlab import RasterModelGrid
 
 from landlab_coulomb import CoulombMixtureFlow
-
-
-@pytest.fixture(autouse=True)
-def _one_numba_thread():
-    """One numba thread (see test_static_and_energy); restored afterwards."""
-    before = numba.get_num_threads()
-    numba.set_num_threads(1)
-    yield
-    numba.set_num_threads(before)
-
-
-def _smooth_noise(rng, shape, amplitude, passes=3):
-    a = rng.standard_normal(shape)
-    for _ in range(passes):
-        a = (
-            a
-            + np.roll(a, 1, 0)
-            + np.roll(a, -1, 0)
-            + np.roll(a, 1, 1)
-            + np.roll(a, -1, 1)
-        ) / 5.0
-    return amplitude * a / np.abs(a).max()
 
 
 def _rough_scene(kind, order, seed, shape=(18, 20), dx=1.0):
@@ -58,11 +37,11 @@ def _rough_scene(kind, order, seed, shape=(18, 20), dx=1.0):
         ) + 0.5 * np.cos(4 * np.pi * y / Ly + rng.uniform(0, 6))
     else:
         z = (
-            _smooth_noise(rng, shape, 2.0).reshape(-1)
+            smooth_noise(rng, shape, 2.0).reshape(-1)
             + 0.3 * rng.standard_normal(nr * nc)
             - 0.15 * x
         )
-    patches = _smooth_noise(rng, shape, 1.0).reshape(-1) > 0.0
+    patches = smooth_noise(rng, shape, 1.0).reshape(-1) > 0.0
     H = np.where(rng.random(nr * nc) < 0.5, rng.uniform(0.0, 3.0, nr * nc), 0.0)
     H *= patches
     if kind == "closed":
@@ -185,7 +164,7 @@ def _transposed_pair(bc, order, curvature, seed=3, n=24):
     rng = np.random.default_rng(seed)
     i = np.arange(n)
     z = (
-        _smooth_noise(rng, (n, n), 2.0)
+        smooth_noise(rng, (n, n), 2.0)
         + 0.2 * rng.standard_normal((n, n))
         - 0.1 * i[None, :]
         - 0.05 * i[:, None]

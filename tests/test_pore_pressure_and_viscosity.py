@@ -36,9 +36,9 @@ definition: a fresh component built on a copy of the state with
 import functools
 import math
 
-import numba
 import numpy as np
 import pytest
+from conftest import smooth_noise
 from landlab import RasterModelGrid
 
 from landlab_coulomb import CoulombMixtureFlow
@@ -57,16 +57,6 @@ FIELDS = (
     "mass_flow__y_velocity",
     "mass_flow__basal_pore_pressure",
 )
-
-
-@pytest.fixture(autouse=True, scope="module")
-def _one_numba_thread():
-    """One numba thread for this module (results do not depend on it; on the
-    shared 2-core machine numba's parallel regions stall under load)."""
-    previous = numba.get_num_threads()
-    numba.set_num_threads(1)
-    yield
-    numba.set_num_threads(previous)
 
 
 def _flow(grid, **kwargs):
@@ -613,19 +603,6 @@ def test_mangeney_ratio_mode_keeps_lambda(case):
 # ---------------------------------------------------------------------------
 
 
-def _smooth_noise(rng, shape, amplitude, passes=3):
-    a = rng.standard_normal(shape)
-    for _ in range(passes):
-        a = (
-            a
-            + np.roll(a, 1, 0)
-            + np.roll(a, -1, 0)
-            + np.roll(a, 1, 1)
-            + np.roll(a, -1, 1)
-        ) / 5.0
-    return amplitude * a / np.abs(a).max()
-
-
 def _rough_scene(seed, boundary, mode, diffusivity, shape=(18, 20)):
     """Random rough terrain, random wet patches (0-3 m), random lambda U(0.05,
     0.95) cell by cell; closed walls or open edges."""
@@ -636,11 +613,11 @@ def _rough_scene(seed, boundary, mode, diffusivity, shape=(18, 20)):
         grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
     x = grid.x_of_node
     z = (
-        _smooth_noise(rng, shape, 2.0).reshape(-1)
+        smooth_noise(rng, shape, 2.0).reshape(-1)
         + 0.3 * rng.standard_normal(nr * nc)
         - 0.15 * x
     )
-    patches = _smooth_noise(rng, shape, 1.0).reshape(-1) > 0.0
+    patches = smooth_noise(rng, shape, 1.0).reshape(-1) > 0.0
     H = np.where(rng.random(nr * nc) < 0.6, rng.uniform(0.0, 3.0, nr * nc), 0.0)
     H *= patches
     grid.add_field("topographic__elevation", z, at="node")
@@ -1349,12 +1326,12 @@ def test_transposed_scene_with_pore_pressure_and_viscosity(mode, curvature):
     n = 24
     shape = (n, n)
     yy, xx = np.mgrid[0:n, 0:n].astype(float)
-    z = _smooth_noise(rng, shape, 1.5) - 0.3 * xx - 0.15 * yy
+    z = smooth_noise(rng, shape, 1.5) - 0.3 * xx - 0.15 * yy
     H = np.maximum(0.0, 2.5 - 0.12 * ((xx - 8.0) ** 2 + (yy - 13.0) ** 2))
     H[[0, -1], :] = 0.0
     H[:, [0, -1]] = 0.0
-    u = np.where(H > 0.0, _smooth_noise(rng, shape, 1.0), 0.0)
-    v = np.where(H > 0.0, _smooth_noise(rng, shape, 1.0), 0.0)
+    u = np.where(H > 0.0, smooth_noise(rng, shape, 1.0), 0.0)
+    v = np.where(H > 0.0, smooth_noise(rng, shape, 1.0), 0.0)
     lam = rng.uniform(0.2, 0.8, shape)
     g1, f1 = _full_scene(z, H, u, v, lam, mode, curvature)
     g2, f2 = _full_scene(z.T, H.T, v.T, u.T, lam.T, mode, curvature)

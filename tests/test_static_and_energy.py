@@ -6,7 +6,6 @@ numbers quoted in the docstrings are what the bounds were set from.
 
 import math
 
-import numba
 import numpy as np
 import pytest
 from landlab import RasterModelGrid
@@ -15,21 +14,6 @@ from landlab_coulomb import CoulombMixtureFlow
 
 RHO = 2000.0
 G = 9.80665
-
-
-@pytest.fixture(autouse=True, scope="module")
-def _one_numba_thread():
-    """Run these many-step scenes on one numba thread.
-
-    Every kernel writes its own rows only, so results do not depend on the
-    thread count (``test_conservation_and_symmetry`` checks that bit for bit).
-    On a shared 2-core machine, though, the thread pool's per-call cost under
-    load was measured at 5-18 ms per kernel call against < 1 ms on one thread.
-    """
-    before = numba.get_num_threads()
-    numba.set_num_threads(1)
-    yield
-    numba.set_num_threads(before)
 
 
 def _cone_scene(n, dx, slope, phi, H0=None, R0=None, tilt_deg=0.0, order=2):

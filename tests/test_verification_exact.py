@@ -24,7 +24,6 @@ parallel speed along the fall line is |u| / cos(theta).
 import functools
 import math
 
-import numba
 import numpy as np
 import pytest
 from landlab import RasterModelGrid
@@ -38,22 +37,6 @@ VF = 0.4
 
 SLOPES = [0.0, 20.0, 35.0, 50.0]
 AZIMUTHS = [0.0, 30.0, 90.0]
-
-
-@pytest.fixture(autouse=True, scope="module")
-def _one_numba_thread():
-    """Run this module's kernels on one thread, then restore the thread count.
-
-    These runs are small (<= 5000 cells) and many (thousands of sub-steps). On the
-    shared 2-core machine, with other jobs running, numba's parallel regions
-    stall at their barriers: the same 1.5 s slab run took 0.16 to 6.1 s with 2
-    threads and 0.22 s with 1. The results checked here do not depend on the
-    thread count.
-    """
-    previous = numba.get_num_threads()
-    numba.set_num_threads(1)
-    yield
-    numba.set_num_threads(previous)
 
 
 # ---------------------------------------------------------------------------
