@@ -274,9 +274,12 @@ def find_data_dir(data_dir=None):
         candidates = []
         if os.environ.get(DATA_ENV_VAR):
             candidates.append(Path(os.environ[DATA_ENV_VAR]))
+        # Beside the checkout, seen from an editable install or from the
+        # repository root (after a plain ``pip install .``).
         candidates.append(
             Path(__file__).resolve().parents[1] / ".." / "shared" / "data"
         )
+        candidates.append(Path.cwd() / ".." / "shared" / "data")
     for candidate in candidates:
         if candidate.is_dir():
             return candidate.resolve()
