@@ -89,7 +89,11 @@ def face_fluxes(
             k_right = kinds[rr, cr]
             left_is_cell = _is_cell(k_left)
             right_is_cell = _is_cell(k_right)
-            if not (left_is_cell or right_is_cell):
+            if not (left_is_cell or right_is_cell) or (
+                thickness[r, c] <= 0.0 and thickness[rr, cr] <= 0.0
+            ):
+                # Nothing crosses a face between two empty cells (most of the
+                # margin around the wet region).
                 _clear(
                     face_mass, face_left, face_right, face_tangential, face_scalar, r, c
                 )
