@@ -38,7 +38,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import smooth_noise
+from conftest import dam_break_strip, smooth_noise
 from landlab import RasterModelGrid
 
 from landlab_coulomb import CoulombMixtureFlow
@@ -488,16 +488,7 @@ def _pore_dam_break(theta, delta, h0, t_end, mode, kappa=DAM_KAPPA, dxi=1.0):
     n_up = int(math.ceil((length + 6.0) / dxi))
     n_dn = int(math.ceil((front + 20.0) / dxi))
     ncols = n_up + n_dn
-    grid = RasterModelGrid((3, ncols), xy_spacing=dxi * cos_t)
-    grid.set_closed_boundaries_at_grid_edges(False, True, False, True)
-    xi = (np.arange(ncols) - n_up + 0.5) * dxi
-    xi_node = np.tile(xi, 3)
-    grid.add_field("topographic__elevation", -xi_node * math.sin(th), at="node")
-    grid.add_field(
-        "mass_flow__thickness",
-        np.where((xi_node < 0.0) & (xi_node > -length), h0 / cos_t, 0.0),
-        at="node",
-    )
+    grid, xi = dam_break_strip(theta, h0, length, n_up, n_dn, dxi)
     flow = _flow(
         grid,
         bed_friction_angle=delta,

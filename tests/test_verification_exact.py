@@ -26,6 +26,7 @@ import math
 
 import numpy as np
 import pytest
+from conftest import dam_break_strip
 from landlab import RasterModelGrid
 
 from landlab_coulomb import CoulombMixtureFlow
@@ -347,16 +348,7 @@ def _dam_break(theta, delta, h0, t_end, dxi, coarse=2.0):
     n_dn = int(math.ceil((float(x_front) + 20.0) / coarse) * round(coarse / dxi))
     ncols = n_up + n_dn
     rows = 3
-    grid = RasterModelGrid((rows, ncols), xy_spacing=dxi * cos_t)
-    grid.set_closed_boundaries_at_grid_edges(False, True, False, True)
-    xi = (np.arange(ncols) - n_up + 0.5) * dxi
-    xi_node = np.tile(xi, rows)
-    grid.add_field("topographic__elevation", -xi_node * math.sin(th), at="node")
-    grid.add_field(
-        "mass_flow__thickness",
-        np.where((xi_node < 0.0) & (xi_node > -length), h0 / cos_t, 0.0),
-        at="node",
-    )
+    grid, xi = dam_break_strip(theta, h0, length, n_up, n_dn, dxi)
     flow = CoulombMixtureFlow(
         grid,
         bed_friction_angle=delta,
