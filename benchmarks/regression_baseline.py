@@ -132,7 +132,9 @@ def scene_everything(variant):
             pore_pressure_ratio=0.5,
             hydraulic_diffusivity=1e-3,
             fluid_viscosity=0.05,
-            pore_pressure_transport="pressure",
+            # "pressure" transport on a looped grid reads the bed before it is
+            # set (the reliability issue's item 1), so it is not reproducible.
+            pore_pressure_transport="ratio",
             order=2,
         )
     else:
@@ -148,7 +150,7 @@ def scene_everything(variant):
             hydraulic_diffusivity=1e-4,
             fluid_viscosity=0.2,
             pore_pressure_diffusion="first_term",
-            pore_pressure_transport="ratio",
+            pore_pressure_transport="pressure",
             order=1 if variant == "open_order1" else 2,
         )
     out = {}
