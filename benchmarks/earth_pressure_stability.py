@@ -47,6 +47,8 @@ import numba  # noqa: E402
 import numpy as np  # noqa: E402
 from landlab import RasterModelGrid  # noqa: E402
 
+from explicit_switch import ExplicitSwitch  # noqa: E402
+
 from landlab_coulomb import CoulombMixtureFlow  # noqa: E402
 from landlab_coulomb.analytic import earth_pressure_coefficients  # noqa: E402
 
@@ -93,13 +95,16 @@ def column_grid(cells_per_width, length=DOMAIN_LENGTH):
 
 
 def make_flow(grid, method):
+    """The component for one of :data:`METHODS`; the explicit switch is the
+    study-only kernel set of ``explicit_switch.py``."""
+    closure = {"coulomb_explicit_switch": {"backend": ExplicitSwitch()}}
     return CoulombMixtureFlow(
         grid,
         internal_friction_angle=INTERNAL_FRICTION_ANGLE,
         bed_friction_angle=BED_FRICTION_ANGLE,
         pore_pressure_ratio=0.0,
         fluid_viscosity=0.0,
-        earth_pressure=method,
+        **closure.get(method, {"earth_pressure": method}),
     )
 
 

@@ -128,15 +128,10 @@ def _rough_grid(shape, boundaries, seed):
 def scene_everything(variant):
     if variant == "looped":
         grid = _rough_grid((24, 28), lambda g: g.set_looped_boundaries(True, True), 1)
-        options = dict(
-            pore_pressure_ratio=0.5,
-            hydraulic_diffusivity=1e-3,
-            fluid_viscosity=0.05,
-            # "pressure" transport on a looped grid reads the bed before it is
-            # set (the reliability issue's item 1), so it is not reproducible.
-            pore_pressure_transport="ratio",
-            order=2,
-        )
+        # Pore pressure on a looped grid is read from the bed before the bed
+        # is set (the reliability issue's item 1), so it is not reproducible:
+        # this scene has none.
+        options = dict(fluid_viscosity=0.05, order=2)
     else:
 
         def edges(g):

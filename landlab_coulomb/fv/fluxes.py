@@ -1,37 +1,39 @@
-"""Face fluxes with hydrostatic reconstruction (Audusse et al. 2004).
+"""Face fluxes with hydrostatic reconstruction (Audusse et al. 2004), and their
+divergence in a cell.
 
 One kernel serves both directions: ``direction=0`` computes the x faces between
 ``(r, c)`` and ``(r, c + 1)``; ``direction=1`` the y faces between ``(r, c)`` and
-``(r + 1, c)``. Each face stores
+``(r + 1, c)``, into a :class:`~landlab_coulomb.state.FaceFluxes`:
 
 - ``mass``: the mass flux ``H u_n`` (m2/s);
-- ``momentum_left``/``momentum_right``: the normal-momentum flux seen by each side.
+- ``momentum_low``/``momentum_high``: the normal-momentum flux seen by each side.
   They differ by the hydrostatic-reconstruction corrections, which carry the bed
-  slope, and each side uses its own ``g_0`` (DESIGN section 2: a face-averaged
-  ``g`` inside a conservative flux would add the ill-posed ``(H^2/2) grad g``);
+  slope, and each side uses its own ``g_0``
+  (``docs/decisions/per-cell-gravity-in-fluxes.md``);
 - ``tangential``: tangential momentum upwinded on the mass flux (HLLC contact);
-- ``scalar``: passive scalars (``p_bed``) upwinded the same way.
+- ``scalars``: transported scalars (``p_bed``) upwinded the same way.
+
+Cells at rest that their Coulomb capacity holds exchange no mass, and feel their
+own hydrostatic pressure (``docs/decisions/static-face-rule.md``).
 """
 
 from numba import njit, prange
 
-from . import CORE, GHOST, OPEN
+from ..physics.gravity import hydrostatic_pressure, reconstruction_correction
+from ..raster.neighbours import CORE, OPEN, carries_flow, is_wet
 from .riemann import hll_flux, wall_momentum_flux
 
 
-@njit(cache=True, inline="always", error_model="numpy")
-def _is_cell(kind):
-    return kind == CORE or kind == GHOST
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _clear(face_mass, face_left, face_right, face_tangential, face_scalar, r, c):
-    face_mass[r, c] = 0.0
-    face_left[r, c] = 0.0
-    face_right[r, c] = 0.0
-    face_tangential[r, c] = 0.0
-    for k in range(face_scalar.shape[0]):
-        face_scalar[k, r, c] = 0.0
+# Helpers that write through ``faces`` are not inlined: numba loses writes made
+# through a tuple's arrays inside a parallel loop (docs/decisions/named-state.md).
+@njit(cache=True, error_model="numpy")
+def _clear(faces, r, c):
+    faces.mass[r, c] = 0.0
+    faces.momentum_low[r, c] = 0.0
+    faces.momentum_high[r, c] = 0.0
+    faces.tangential[r, c] = 0.0
+    for k in range(faces.scalars.shape[0]):
+        faces.scalars[k, r, c] = 0.0
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -57,28 +59,60 @@ def held_at_rest(dry, other_dry, riemann, own, coulomb, gravity, thickness, spac
     return excess <= coulomb * gravity * thickness * spacing
 
 
+@njit(cache=True, error_model="numpy")
+def _upwind_scalars(
+    faces, state, slopes, direction, half, mass, from_low, r, c, rr, cr
+):
+    """Tangential momentum and scalars carried by ``mass`` from its upwind side:
+    ``(r, c)`` if ``from_low``, else ``(rr, cr)``."""
+    if direction == 0:
+        tangential, tangential_slope = state.y_velocity, slopes.y_velocity
+    else:
+        tangential, tangential_slope = state.x_velocity, slopes.x_velocity
+    if from_low:
+        faces.tangential[r, c] = mass * (
+            tangential[r, c] + half * tangential_slope[direction, r, c]
+        )
+        for k in range(state.scalars.shape[0]):
+            faces.scalars[k, r, c] = mass * (
+                state.scalars[k, r, c] + half * slopes.scalars[direction, k, r, c]
+            )
+    else:
+        faces.tangential[r, c] = mass * (
+            tangential[rr, cr] - half * tangential_slope[direction, rr, cr]
+        )
+        for k in range(state.scalars.shape[0]):
+            faces.scalars[k, r, c] = mass * (
+                state.scalars[k, rr, cr] - half * slopes.scalars[direction, k, rr, cr]
+            )
+
+
 @njit(cache=True, parallel=True, error_model="numpy")
 def face_fluxes(
-    direction, order, state, bed, kinds, slopes, slope_s, static_gravity, coulomb,
-    dry_thickness, spacing, region, faces, face_scalar,
+    direction, state, bed, kinds, slopes, coefficients, parameters, spacing, region,
+    faces,
 ):  # fmt: skip
     """Fluxes through the faces on the high side of the region's cells.
-
-    ``state`` is ``(H, u, v, scalars)``, ``slopes`` ``(H, eta, u, v)`` slopes,
-    ``faces`` the output ``(mass, momentum_left, momentum_right, tangential)``.
 
     ``spacing`` is the cell size normal to the faces, used to turn a cell's
     Coulomb capacity into a flux for the static-face rule.
     """
-    thickness, u, v, scalars = state
-    slope_h, slope_eta, slope_u, slope_v = slopes
-    face_mass, face_left, face_right, face_tangential = faces
+    thickness = state.thickness
+    g0 = coefficients.normal_gravity
+    coulomb = coefficients.friction_coefficient
+    face_mass, face_low, face_high = faces.mass, faces.momentum_low, faces.momentum_high
+    dry_thickness = parameters.dry_thickness
+    order = parameters.order
     r0, r1, c0, c1 = region
     dr = direction
     dc = 1 - direction
     half = 0.5 if order == 2 else 0.0
     nrows, ncols = thickness.shape
-    ns = scalars.shape[0]
+    if direction == 0:
+        normal, normal_slope = state.x_velocity, slopes.x_velocity
+    else:
+        normal, normal_slope = state.y_velocity, slopes.y_velocity
+    u, v = state.x_velocity, state.y_velocity
     for r in prange(r0, r1):
         for c in range(c0, c1):
             rr = r + dr
@@ -87,55 +121,45 @@ def face_fluxes(
                 continue
             k_left = kinds[r, c]
             k_right = kinds[rr, cr]
-            left_is_cell = _is_cell(k_left)
-            right_is_cell = _is_cell(k_right)
+            left_is_cell = carries_flow(k_left)
+            right_is_cell = carries_flow(k_right)
             if not (left_is_cell or right_is_cell) or (
                 thickness[r, c] <= 0.0 and thickness[rr, cr] <= 0.0
             ):
                 # Nothing crosses a face between two empty cells (most of the
                 # margin around the wet region).
-                _clear(
-                    face_mass, face_left, face_right, face_tangential, face_scalar, r, c
-                )
+                _clear(faces, r, c)
                 continue
-            if direction == 0:
-                un_l, ut_l, un_r, ut_r = u[r, c], v[r, c], u[rr, cr], v[rr, cr]
-                sn_l, st_l = slope_u[0, r, c], slope_v[0, r, c]
-                sn_r, st_r = slope_u[0, rr, cr], slope_v[0, rr, cr]
-            else:
-                un_l, ut_l, un_r, ut_r = v[r, c], u[r, c], v[rr, cr], u[rr, cr]
-                sn_l, st_l = slope_v[1, r, c], slope_u[1, r, c]
-                sn_r, st_r = slope_v[1, rr, cr], slope_u[1, rr, cr]
             static_l = u[r, c] == 0.0 and v[r, c] == 0.0
             static_r = u[rr, cr] == 0.0 and v[rr, cr] == 0.0
             # Reconstructed face states: left cell's high side, right cell's low side.
-            h_l = thickness[r, c] + half * slope_h[dr, r, c]
-            h_r = thickness[rr, cr] - half * slope_h[dr, rr, cr]
-            eta_l = bed[r, c] + thickness[r, c] + half * slope_eta[dr, r, c]
-            eta_r = bed[rr, cr] + thickness[rr, cr] - half * slope_eta[dr, rr, cr]
-            vn_l = 0.0 if static_l else un_l + half * sn_l
-            vn_r = 0.0 if static_r else un_r - half * sn_r
-            g_l = static_gravity[r, c]
-            g_r = static_gravity[rr, cr]
+            h_l = thickness[r, c] + half * slopes.thickness[dr, r, c]
+            h_r = thickness[rr, cr] - half * slopes.thickness[dr, rr, cr]
+            eta_l = bed[r, c] + thickness[r, c] + half * slopes.free_surface[dr, r, c]
+            eta_r = (
+                bed[rr, cr] + thickness[rr, cr] - half * slopes.free_surface[dr, rr, cr]
+            )
+            vn_l = 0.0 if static_l else normal[r, c] + half * normal_slope[dr, r, c]
+            vn_r = 0.0 if static_r else normal[rr, cr] - half * normal_slope[dr, rr, cr]
+            g_l = g0[r, c]
+            g_r = g0[rr, cr]
 
             if left_is_cell and right_is_cell:
                 b_star = max(eta_l - h_l, eta_r - h_r)
                 hs_l = max(0.0, eta_l - b_star)
                 hs_r = max(0.0, eta_r - b_star)
-                if hs_l <= dry_thickness:
+                if not is_wet(hs_l, dry_thickness):
                     vn_l = 0.0
-                if hs_r <= dry_thickness:
+                if not is_wet(hs_r, dry_thickness):
                     vn_r = 0.0
                 g_face = 0.5 * (g_l + g_r)
                 mass, momentum = hll_flux(hs_l, vn_l, hs_r, vn_r, g_face)
-                left = momentum + 0.5 * (g_l * h_l * h_l - g_face * hs_l * hs_l)
-                right = momentum + 0.5 * (g_r * h_r * h_r - g_face * hs_r * hs_r)
-                # Cells at rest that their Coulomb capacity holds (DESIGN 3,
-                # static-interface rule and faces at rest).
-                dry_l = thickness[r, c] <= dry_thickness
-                dry_r = thickness[rr, cr] <= dry_thickness
-                own_l = 0.5 * g_l * h_l * h_l
-                own_r = 0.5 * g_r * h_r * h_r
+                left = momentum + reconstruction_correction(g_l, h_l, g_face, hs_l)
+                right = momentum + reconstruction_correction(g_r, h_r, g_face, hs_r)
+                dry_l = not is_wet(thickness[r, c], dry_thickness)
+                dry_r = not is_wet(thickness[rr, cr], dry_thickness)
+                own_l = hydrostatic_pressure(g_l, h_l)
+                own_r = hydrostatic_pressure(g_r, h_r)
                 holds_l = static_l and held_at_rest(
                     dry_l, dry_r, left, own_l, coulomb[r, c], g_l, thickness[r, c],
                     spacing,
@@ -144,53 +168,35 @@ def face_fluxes(
                     dry_r, dry_l, right, own_r, coulomb[rr, cr], g_r,
                     thickness[rr, cr], spacing,
                 )  # fmt: skip
-                # Static-interface rule: no mass crosses a face between two cells
-                # at rest that their friction holds, or the upwind diffusion of h
-                # in the HLL flux makes a stable pile creep. At first order,
-                # whose Riemann pressure overloads thin rims, none crosses any
-                # face between two cells at rest.
+                # Static-interface rule; at first order, whose Riemann pressure
+                # overloads thin rims, no mass crosses any face between two
+                # cells at rest (docs/decisions/static-face-rule.md).
                 if static_l and static_r and (order == 1 or (holds_l and holds_r)):
                     mass = 0.0
                 if holds_l and holds_r:
                     if order == 2:
-                        # Each side keeps its own hydrostatic pressure: the
-                        # Riemann pressure would blow a thin rim cell off a
-                        # stable pile.
                         left = own_l
                         right = own_r
                 elif holds_l and not dry_l:
-                    # A held cell is rigid for its moving neighbour, which feels
-                    # at most the pressure of a wall. Otherwise the pile's
-                    # pressure blasts a thin neighbour (-3.7 m/s within 0.14 s
-                    # beside a 1 m cliff). The held cell feels the Riemann
-                    # pressure, which may set it moving.
+                    # docs/decisions/held-cell-is-a-wall.md
                     right = min(right, wall_momentum_flux(h_r, -vn_r, g_r))
                 elif holds_r and not dry_r:
                     left = min(left, wall_momentum_flux(h_l, vn_l, g_l))
                 if mass == 0.0:
-                    # A dry side that receives no mass receives no momentum.
+                    # docs/decisions/no-momentum-without-mass.md
                     if dry_l:
                         left = 0.0
                     if dry_r:
                         right = 0.0
                 face_mass[r, c] = mass
-                face_left[r, c] = left
-                face_right[r, c] = right
-                if mass >= 0.0:
-                    face_tangential[r, c] = mass * (ut_l + half * st_l)
-                    for k in range(ns):
-                        face_scalar[k, r, c] = mass * (
-                            scalars[k, r, c] + half * slope_s[dr, k, r, c]
-                        )
-                else:
-                    face_tangential[r, c] = mass * (ut_r - half * st_r)
-                    for k in range(ns):
-                        face_scalar[k, r, c] = mass * (
-                            scalars[k, rr, cr] - half * slope_s[dr, k, rr, cr]
-                        )
+                face_low[r, c] = left
+                face_high[r, c] = right
+                _upwind_scalars(
+                    faces, state, slopes, dr, half, mass, mass >= 0.0, r, c, rr, cr
+                )
                 continue
 
-            _clear(face_mass, face_left, face_right, face_tangential, face_scalar, r, c)
+            _clear(faces, r, c)
             if left_is_cell and k_left == CORE:
                 other = k_right
                 h_face, vn_out, g_cell = h_l, vn_l, g_l
@@ -202,27 +208,67 @@ def face_fluxes(
             if other == OPEN and vn_out > 0.0:
                 # Open boundary: transmissive outflow, never inflow.
                 mass = h_face * vn_out
-                momentum = mass * vn_out + 0.5 * g_cell * h_face * h_face
+                momentum = mass * vn_out + hydrostatic_pressure(g_cell, h_face)
                 if left_is_cell:
                     face_mass[r, c] = mass
-                    face_left[r, c] = momentum
-                    face_tangential[r, c] = mass * (ut_l + half * st_l)
-                    for k in range(ns):
-                        face_scalar[k, r, c] = mass * (
-                            scalars[k, r, c] + half * slope_s[dr, k, r, c]
-                        )
+                    face_low[r, c] = momentum
+                    _upwind_scalars(
+                        faces, state, slopes, dr, half, mass, True, r, c, rr, cr
+                    )
                 else:
                     face_mass[r, c] = -mass
-                    face_right[r, c] = momentum
-                    face_tangential[r, c] = -mass * (ut_r - half * st_r)
-                    for k in range(ns):
-                        face_scalar[k, r, c] = -mass * (
-                            scalars[k, rr, cr] - half * slope_s[dr, k, rr, cr]
-                        )
+                    face_high[r, c] = momentum
+                    _upwind_scalars(
+                        faces, state, slopes, dr, half, -mass, False, r, c, rr, cr
+                    )
             else:
                 # Closed wall (or an open face the flow does not leave through).
                 pressure = wall_momentum_flux(h_face, vn_out, g_cell)
                 if left_is_cell:
-                    face_left[r, c] = pressure
+                    face_low[r, c] = pressure
                 else:
-                    face_right[r, c] = pressure
+                    face_high[r, c] = pressure
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def flux_divergence(faces_x, faces_y, limiter, r, c, dx, dy):
+    """Divergence of the limited mass and momentum fluxes in cell ``(r, c)``:
+    ``(div(H u), div(H u u) + pressure_x, ... _y)``; ``limiter`` holds the
+    :func:`~.positivity.upwind_limiters` of its four faces (east, west, north,
+    south)."""
+    se, sw, sn, ss = limiter
+    div_h = (faces_x.mass[r, c] * se - faces_x.mass[r, c - 1] * sw) / dx + (
+        faces_y.mass[r, c] * sn - faces_y.mass[r - 1, c] * ss
+    ) / dy
+    div_qx = (
+        faces_x.momentum_low[r, c] * se - faces_x.momentum_high[r, c - 1] * sw
+    ) / dx + (faces_y.tangential[r, c] * sn - faces_y.tangential[r - 1, c] * ss) / dy
+    div_qy = (faces_x.tangential[r, c] * se - faces_x.tangential[r, c - 1] * sw) / dx + (
+        faces_y.momentum_low[r, c] * sn - faces_y.momentum_high[r - 1, c] * ss
+    ) / dy
+    return div_h, div_qx, div_qy
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def scalar_flux_divergence(faces_x, faces_y, limiter, k, r, c, dx, dy):
+    """Divergence of scalar ``k``'s limited flux in cell ``(r, c)``."""
+    se, sw, sn, ss = limiter
+    return (faces_x.scalars[k, r, c] * se - faces_x.scalars[k, r, c - 1] * sw) / dx + (
+        faces_y.scalars[k, r, c] * sn - faces_y.scalars[k, r - 1, c] * ss
+    ) / dy
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def add_outflow(outflow, faces_x, faces_y, limiter, kinds, r, c, dx, dy):
+    """``outflow`` plus the volume rate (m3/s) leaving cell ``(r, c)`` through
+    its open faces."""
+    se, sw, sn, ss = limiter
+    if kinds[r, c + 1] == OPEN:
+        outflow += faces_x.mass[r, c] * se * dy
+    if kinds[r, c - 1] == OPEN:
+        outflow -= faces_x.mass[r, c - 1] * sw * dy
+    if kinds[r + 1, c] == OPEN:
+        outflow += faces_y.mass[r, c] * sn * dx
+    if kinds[r - 1, c] == OPEN:
+        outflow -= faces_y.mass[r - 1, c] * ss * dx
+    return outflow

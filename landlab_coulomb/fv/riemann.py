@@ -10,6 +10,8 @@ import math
 
 from numba import njit
 
+from ..physics.gravity import hydrostatic_pressure
+
 
 @njit(cache=True, inline="always", error_model="numpy")
 def einfeldt_speeds(h_left, u_left, h_right, u_right, gravity):
@@ -50,8 +52,8 @@ def hll_flux(h_left, u_left, h_right, u_right, gravity):
     s_left, s_right = einfeldt_speeds(h_left, u_left, h_right, u_right, gravity)
     q_left = h_left * u_left
     q_right = h_right * u_right
-    m_left = q_left * u_left + 0.5 * gravity * h_left * h_left
-    m_right = q_right * u_right + 0.5 * gravity * h_right * h_right
+    m_left = q_left * u_left + hydrostatic_pressure(gravity, h_left)
+    m_right = q_right * u_right + hydrostatic_pressure(gravity, h_right)
     if s_left >= 0.0:
         return q_left, m_left
     if s_right <= 0.0:
@@ -84,6 +86,20 @@ def wall_momentum_flux(h, u_toward_wall, gravity):
     if h <= 0.0:
         return 0.0
     if u_toward_wall == 0.0:
-        return 0.5 * gravity * h * h
+        return hydrostatic_pressure(gravity, h)
     _, momentum = hll_flux(h, u_toward_wall, h, -u_toward_wall, gravity)
     return max(momentum, 0.0)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def cfl_rate(thickness, u, v, lateral_stress_coefficient, g0, dx, dy):
+    """``(|u| + a)/dx + (|v| + a)/dy`` (1/s), ``a = sqrt(k_eff g_0 H)`` the wave
+    speed: a stable explicit step is ``cfl / rate``.
+
+    Examples
+    --------
+    >>> cfl_rate(0.4, 1.0, 0.0, 1.0, 10.0, 1.0, 2.0)
+    4.5
+    """
+    a = math.sqrt(lateral_stress_coefficient * g0 * thickness)
+    return (abs(u) + a) / dx + (abs(v) + a) / dy

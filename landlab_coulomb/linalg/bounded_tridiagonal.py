@@ -1,58 +1,33 @@
-"""Earth pressure k_act/pass (24)/(25) and transverse Coulomb shear (30).
+"""A box-constrained convex quadratic problem with a tridiagonal M-matrix.
 
-Both are internal stresses of the granular solid that resist the relative motion
-of neighbouring columns, bounded by Coulomb failure. They are applied as an
-implicit, bounded inter-cell projection after the explicit stage update and
-before basal friction (DESIGN section 3; derivation in ``docs/numerics.md``):
-
-- **normal** (earth pressure): on each face the deviatoric force ``F`` (the
-  depth-integrated lateral stress minus the hydrostatic part already in the HLL
-  flux, per unit face length and density) lies in ``[(k_act - 1) P, (k_pass - 1)
-  P]``, ``P = (1 - lambda) g_0 H^2 / 2``. It acts on the velocity component normal
-  to the face.
-- **shear**: on each face the tangential force lies in ``[-tau, tau]``,
-  ``tau = sin(phi_int) cos(theta) k P`` with ``k = 1 + F / P`` from the normal
-  solve: the depth-integrated (30), whose ``rho g_z h^2`` is ``cos(theta)`` times
-  ``g_0 H^2`` on a plane. It acts on the tangential velocity component.
-
-Along one grid row (or column) the cells form a chain. With ``s_j = dt / (H_j
-dx)`` the post-step velocity is ``u_j = u*_j + s_j (F_{j-1/2} - F_{j+1/2})``. The
-forces solve the box-constrained convex problem
+Physics-free: given ``n`` cells of step ``s_j > 0`` in a chain, and on its
+``n + 1`` faces the strains ``d*`` and bounds ``lower <= F <= upper``, find
 
     min_F  1/2 F^T A F + F^T d*,   lower <= F <= upper,
 
-``A`` the tridiagonal M-matrix of the chain and ``d* = D u*`` the strain
-increments ``u_j - u_{j-1}`` before the projection. Its optimality conditions are
-the Coulomb rules on every face: at the lower bound only if the face still
-extends (or slides one way), at the upper bound only if it still compresses (or
-slides the other way), in between only if the face locks. The projection
-conserves momentum and never adds kinetic energy. It is solved exactly by a
-primal-dual active-set iteration (Hintermueller, Ito & Kunisch 2002) with one
-tridiagonal solve per iteration.
-
-A closed neighbour is an immovable wall; a dry, open or looped neighbour ends the
-chain freely. Material at rest is projected like the rest: a locked face takes
-whatever k in [k_act, k_pass] holds it, which is what static Coulomb material
-can do (k = 1 there lets a deposit creep; ``docs/numerics.md``).
+where ``A`` is tridiagonal with ``A_ff = s_{f-1} + s_f`` and ``A_{f,f+1} =
+-s_f``, so that ``d* + A F`` is the strain after the forces act (``u_j = u*_j +
+s_j (F_j - F_{j+1})``). The optimality conditions are those of a contact
+problem: a face at its lower bound only if its post-step strain is >= 0, at its
+upper bound only if <= 0, strictly inside only if it is 0. It is solved exactly
+by a primal-dual active-set iteration (Hintermueller, Ito & Kunisch 2002) with
+one tridiagonal solve per iteration, from a warm start, with a projected
+Gauss-Seidel fallback that never raises the objective
+(``docs/decisions/bounded-projection.md``). :mod:`landlab_coulomb.physics.internal_stress`
+uses it for earth pressure and transverse shear.
 """
 
 import numpy as np
-from numba import njit, prange
-
-from . import CLOSED, CORE
-
-EARTH_PRESSURE_IMPLICIT = 0
-EARTH_PRESSURE_EXPLICIT_SWITCH = 1
-
-# Rows of a chain's scratch space: step, strain, initial strain, bounds (2),
-# explicit part, forces, active set, and the 8 rows of bounded_chain_forces.
-_SCRATCH_ROWS = 16
+from numba import njit
 
 # Relative round-off accepted in the optimality conditions; sweeps of the
 # fallback. The active-set iteration may take up to 4 per face before it: where
 # a first solve overshoots many bounds it releases them a few at a time.
 _ROUND_OFF = 1e-10
 _FALLBACK_SWEEPS = 200
+
+#: Scratch rows that :func:`bounded_chain_forces` needs.
+WORK_ROWS = 8
 
 
 @njit(cache=True, error_model="numpy")
@@ -70,7 +45,7 @@ def _tridiagonal_solve(sub, diag, sup, rhs, out):
 
 @njit(cache=True, error_model="numpy")
 def bounded_chain_forces(step, strain, lower, upper, force, active, work):
-    """Face forces of a chain of ``n`` cells by the bounded projection.
+    """Forces on the faces of a chain of ``n`` cells: the bounded problem's solution.
 
     Parameters
     ----------
@@ -319,190 +294,3 @@ def _classify(strain, force, diag0, step, lower, upper, new_state):
             new_state[f] = 1
         else:
             new_state[f] = 0
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _solid_pressure(thickness, ratio, static_gravity, r, c):
-    """``P = (1 - lambda) g_0 H^2 / 2``: depth-integrated solid pressure per density."""
-    h = thickness[r, c]
-    return 0.5 * (1.0 - ratio[r, c]) * static_gravity[r, c] * h * h
-
-
-@njit(cache=True, parallel=True, error_model="numpy")
-def internal_stress_pass(
-    direction, shear, mode, thickness, ratio, static_gravity, kinds,
-    k_active, k_passive, sin_internal_friction, cos_theta, velocity, start_velocity,
-    normal_force, shear_force, normal_active, shear_active, dt, dry_thickness,
-    spacing, region,
-):  # fmt: skip
-    """Project one velocity component along the chains of one direction.
-
-    ``direction`` 0: chains along rows, faces ``(r, c)|(r, c + 1)`` stored at
-    ``[r, c]``; 1: along columns, faces ``(r, c)|(r + 1, c)``. ``shear`` False:
-    earth pressure on the normal component, writing the face forces to
-    ``normal_force``; True: transverse shear on the tangential component, with
-    ``tau = sin(phi_int) cos(theta) (P + F)`` from the ``normal_force`` of the
-    same faces.
-    ``mode`` selects the implicit projection or, for stability studies only,
-    the explicit sign switch on the strain of ``start_velocity`` (not used for
-    shear). ``velocity`` is updated in place on the region's core cells.
-    ``normal_force``/``shear_force`` and ``normal_active``/``shear_active`` keep
-    each face's last forces and active sets, which start the next projection.
-
-    Returns the number of chains whose active-set iteration did not settle.
-    """
-    r0, r1, c0, c1 = region
-    if direction == 0:
-        lines, first, last = (r0, r1), c0, c1
-    else:
-        lines, first, last = (c0, c1), r0, r1
-    unsettled = np.zeros(lines[1] - lines[0], dtype=np.int64)
-    for line in prange(lines[0], lines[1]):
-        scratch = np.empty((_SCRATCH_ROWS, last - first + 2))
-        position = first
-        while position < last:
-            if not _in_chain(
-                kinds, thickness, dry_thickness, direction, line, position
-            ):
-                position += 1
-                continue
-            start = position
-            while position < last and _in_chain(
-                kinds, thickness, dry_thickness, direction, line, position
-            ):
-                position += 1
-            unsettled[line - lines[0]] += _project_chain(
-                direction, shear, mode, line, start, position, thickness, ratio,
-                static_gravity, kinds, k_active, k_passive,
-                sin_internal_friction, cos_theta, velocity, start_velocity,
-                normal_force, shear_force, normal_active, shear_active, dt,
-                spacing, scratch,
-            )  # fmt: skip
-    return unsettled.sum()
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _face_pressure(thickness, ratio, static_gravity, ra, ca, rb, cb):
-    """Harmonic mean of the two cells' ``P``: second order where ``P`` is smooth,
-    and at most twice the thinner cell's, so that a thick cell cannot blow a
-    thin neighbour away (the role of the hydrostatic reconstruction for k = 1)."""
-    pa = _solid_pressure(thickness, ratio, static_gravity, ra, ca)
-    pb = _solid_pressure(thickness, ratio, static_gravity, rb, cb)
-    total = pa + pb
-    return 2.0 * pa * pb / total if total > 0.0 else 0.0
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _cell(direction, line, position):
-    """(row, column) of ``position`` along grid line ``line``."""
-    return (line, position) if direction == 0 else (position, line)
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _in_chain(kinds, thickness, dry_thickness, direction, line, position):
-    """Whether the cell at ``position`` of grid line ``line`` is a wet core cell."""
-    r, c = _cell(direction, line, position)
-    return kinds[r, c] == CORE and thickness[r, c] > dry_thickness
-
-
-@njit(cache=True, error_model="numpy")
-def _project_chain(
-    direction, shear, mode, line, start, stop, thickness, ratio, static_gravity,
-    kinds, k_active, k_passive, sin_internal_friction, cos_theta, velocity,
-    start_velocity, normal_force, shear_force, normal_active, shear_active, dt,
-    spacing, scratch,
-):  # fmt: skip
-    """Bounds, strains and the projection of the chain of cells ``start:stop``.
-
-    Where ``k_act > 1`` (phi_bed near or above phi_int) the part ``(k_act - 1)
-    P`` of the normal force is not a resistance but an extra pressure; it is
-    applied as it is, and only the rest, ``[0, (k_pass - k_act) P]``, is
-    projected, so that the projected bounds always contain 0.
-    """
-    n = stop - start
-    nf = n + 1
-    step = scratch[0, :n]
-    strain, initial = scratch[1, :nf], scratch[2, :nf]
-    lower, upper = scratch[3, :nf], scratch[4, :nf]
-    base, force, active = scratch[5, :nf], scratch[6, :nf], scratch[7, :nf]
-    work = scratch[8:]
-    for j in range(n):
-        r, c = _cell(direction, line, start + j)
-        step[j] = dt / (thickness[r, c] * spacing)
-    # Face f lies between chain cells f - 1 and f, at positions start - 1 + f
-    # and start + f, and is stored at the first; the outside of face 0 and of
-    # face n is a wall only if it is a closed node.
-    for f in range(nf):
-        ra, ca = _cell(direction, line, start - 1 + f)
-        rb, cb = _cell(direction, line, start + f)
-        lower[f] = upper[f] = base[f] = 0.0
-        if f == 0 or f == n:
-            rw, cw = (ra, ca) if f == 0 else (rb, cb)
-            rc, cc = (rb, cb) if f == 0 else (ra, ca)
-            if kinds[rw, cw] != CLOSED:
-                continue
-            pressure = _solid_pressure(thickness, ratio, static_gravity, rc, cc)
-            k_act, k_pass = k_active[rc, cc], k_passive[rc, cc]
-            sin_phi = sin_internal_friction[rc, cc]
-            cos_bed = cos_theta[rc, cc]
-        else:
-            pressure = _face_pressure(thickness, ratio, static_gravity, ra, ca, rb, cb)
-            k_act = 0.5 * (k_active[ra, ca] + k_active[rb, cb])
-            k_pass = 0.5 * (k_passive[ra, ca] + k_passive[rb, cb])
-            sin_phi = 0.5 * (
-                sin_internal_friction[ra, ca] + sin_internal_friction[rb, cb]
-            )
-            cos_bed = 0.5 * (cos_theta[ra, ca] + cos_theta[rb, cb])
-        if shear:
-            # (30) acts on the bed-normal thickness h = cos(theta) H.
-            tau = sin_phi * cos_bed * max(pressure + normal_force[ra, ca], 0.0)
-            lower[f] = -tau
-            upper[f] = tau
-        else:
-            base[f] = max(k_act - 1.0, 0.0) * pressure
-            lower[f] = min(k_act - 1.0, 0.0) * pressure
-            upper[f] = (k_pass - 1.0) * pressure - base[f]
-    for j in range(n):
-        r, c = _cell(direction, line, start + j)
-        velocity[r, c] += step[j] * (base[j] - base[j + 1])
-    for f in range(nf):
-        low_r, low_c = _cell(direction, line, start - 1 + f)
-        high_r, high_c = _cell(direction, line, start + f)
-        low = velocity[low_r, low_c] if f > 0 else 0.0
-        high = velocity[high_r, high_c] if f < n else 0.0
-        strain[f] = high - low
-        if mode == EARTH_PRESSURE_EXPLICIT_SWITCH:
-            low = start_velocity[low_r, low_c] if f > 0 else 0.0
-            high = start_velocity[high_r, high_c] if f < n else 0.0
-            initial[f] = high - low
-        # The last forces on these faces start the iteration.
-        if shear:
-            force[f] = shear_force[low_r, low_c]
-            active[f] = shear_active[low_r, low_c]
-        else:
-            force[f] = normal_force[low_r, low_c] - base[f]
-            active[f] = normal_active[low_r, low_c]
-    unsettled = 0
-    if shear or mode == EARTH_PRESSURE_IMPLICIT:
-        if bounded_chain_forces(step, strain, lower, upper, force, active, work) < 0:
-            unsettled = 1
-    else:
-        for f in range(nf):
-            if initial[f] > 0.0:
-                force[f] = lower[f]
-            elif initial[f] < 0.0:
-                force[f] = upper[f]
-            else:
-                force[f] = 0.0
-    for j in range(n):
-        r, c = _cell(direction, line, start + j)
-        velocity[r, c] += step[j] * (force[j] - force[j + 1])
-    for f in range(nf):
-        r, c = _cell(direction, line, start - 1 + f)
-        if shear:
-            shear_force[r, c] = force[f]
-            shear_active[r, c] = active[f]
-        else:
-            normal_force[r, c] = base[f] + force[f]
-            normal_active[r, c] = active[f]
-    return unsettled

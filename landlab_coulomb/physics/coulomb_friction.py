@@ -1,21 +1,29 @@
-"""Basal resistance, the first line of (39): Coulomb friction and viscous drag.
+"""Basal Coulomb friction, (31a)/(31b): the first term of (39).
 
-Basal Coulomb friction (31a)/(31b) is a multivalued sign at rest, so it is applied
-as a projection after the explicit update (DESIGN section 3):
+Friction is a multivalued sign at rest, so it is applied as a projection after
+the explicit update (``docs/decisions/friction-projection.md``):
 
     |u| <- max(0, |u*| - dt * a)
 
 with ``a`` the Coulomb deceleration. Material whose driving impulse is below the
-Coulomb capacity ends the step exactly at rest. The basal viscous drag
-``3 v_f mu v / h`` is linear and stiff as ``h -> 0``; it is integrated
-exponentially over each step (``basal_drag_step``).
+Coulomb capacity ends the step exactly at rest.
 """
 
 import math
 
-from numba import njit, prange
+from numba import njit
 
-from . import CORE
+from .kinematics import along_bed_speed
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def centripetal_term(geometry, r, c, u, v):
+    """``u^T (grad grad b) u`` (m/s2), the centripetal part of the basal normal
+    stress of (31b); x and y terms are added as a pair, so that transposition
+    is exact."""
+    return (
+        geometry.curvature_xx[r, c] * u * u + geometry.curvature_yy[r, c] * v * v
+    ) + (2.0 * geometry.curvature_xy[r, c] * u * v)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -25,10 +33,11 @@ def coulomb_deceleration(
     """Deceleration of the horizontal speed by basal Coulomb friction (m/s2).
 
     Per unit horizontal area the friction is ``(1 - lambda) tan(phi_bed) g_eff H
-    u / (c |V|)`` (DESIGN section 2), where ``|V|`` is the along-bed speed and
+    u / (c |V|)`` (``docs/theory.md``), where ``|V|`` is the along-bed speed and
     ``g_eff = g_0 (1 + u^T (grad grad b) u / g)`` carries the centripetal normal
     stress of (31b); it is clipped at zero on convex beds where the mass would
-    leave the bed. Only the direction of ``(u, v)`` matters.
+    leave the bed. Only the direction of ``(u, v)`` matters. ``coulomb`` is the
+    effective friction coefficient ``(1 - lambda) tan(phi_bed)``.
 
     Examples
     --------
@@ -43,9 +52,9 @@ def coulomb_deceleration(
     speed2 = u * u + v * v
     if speed2 <= 0.0:
         return coulomb * static_gravity
-    vertical = u * bed_dx + v * bed_dy
-    along_bed = math.sqrt(speed2 + vertical * vertical)
-    direction_factor = math.sqrt(speed2) / (cos_theta * along_bed)
+    direction_factor = math.sqrt(speed2) / (
+        cos_theta * along_bed_speed(u, v, bed_dx, bed_dy)
+    )
     normal = max(0.0, 1.0 + curvature_term / gravity)
     return coulomb * static_gravity * normal * direction_factor
 
@@ -72,51 +81,14 @@ def project_velocity(u, v, dt, deceleration):
     return u * scale, v * scale
 
 
-@njit(cache=True, parallel=True, error_model="numpy")
-def basal_drag_step(
-    state, old_u, old_v, geom, kinds, drag_coefficient, dt, dry_thickness, region,
-    max_thickness, max_speed,
-):  # fmt: skip
-    """Basal viscous drag of (39) over one step by exponential integration.
+@njit(cache=True, inline="always", error_model="numpy")
+def effective_friction_coefficient(pore_pressure_ratio, tan_bed_friction):
+    """``(1 - lambda) tan(phi_bed)``: the effective-stress friction coefficient
+    of (31a).
 
-    ``du/dt = F - b u`` with ``b = 3 v_f mu / (rho h^2)``, ``h = cos(theta) H``
-    (``drag_coefficient`` is ``3 v_f mu / rho``) and the rest of the step's
-    forcing ``F`` taken as constant: ``u <- exp(-b dt) u_old + phi(b dt) (u_step -
-    u_old)``, ``phi(x) = (1 - exp(-x)) / x``, where ``u_step`` is the step taken
-    without drag. This is exact for the pure decay, for the terminal speed and
-    for the approach to it in (46), and stable however stiff the drag. A cell
-    that the step brought to rest stays at rest, and the drag never reverses the
-    step's direction. Updates the running maxima.
+    Examples
+    --------
+    >>> effective_friction_coefficient(0.5, 0.8)
+    0.4
     """
-    thickness, u, v, _ = state
-    bed_dx, bed_dy = geom[0], geom[1]
-    cos_theta = geom[5]
-    r0, r1, c0, c1 = region
-    for r in prange(r0, r1):
-        for c in range(c0, c1):
-            h = thickness[r, c]
-            if kinds[r, c] != CORE:
-                continue
-            if h > max_thickness[r, c]:
-                max_thickness[r, c] = h
-            if h <= dry_thickness:
-                continue
-            u_step = u[r, c]
-            v_step = v[r, c]
-            if u_step == 0.0 and v_step == 0.0:
-                continue
-            h_normal = cos_theta[r, c] * h
-            rate = dt * drag_coefficient / (h_normal * h_normal)
-            decay = math.exp(-rate)
-            weight = -math.expm1(-rate) / rate if rate > 0.0 else 1.0
-            u_new = decay * old_u[r, c] + weight * (u_step - old_u[r, c])
-            v_new = decay * old_v[r, c] + weight * (v_step - old_v[r, c])
-            if u_new * u_step + v_new * v_step <= 0.0:
-                u_new = 0.0
-                v_new = 0.0
-            u[r, c] = u_new
-            v[r, c] = v_new
-            vertical = u_new * bed_dx[r, c] + v_new * bed_dy[r, c]
-            speed = math.sqrt(u_new * u_new + v_new * v_new + vertical * vertical)
-            if speed > max_speed[r, c]:
-                max_speed[r, c] = speed
+    return (1.0 - pore_pressure_ratio) * tan_bed_friction

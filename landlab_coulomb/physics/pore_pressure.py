@@ -1,4 +1,11 @@
-"""Bed-normal drainage of basal pore pressure, (63), applied cell by cell.
+"""Basal pore pressure: the ratio lambda, its transport (59) and drainage (63).
+
+The ratio ``lambda = p_bed / sigma_0`` (:func:`pore_pressure_ratio`) is defined
+here and nowhere else. (59) moves ``p_bed`` with the material: the stage carries
+``H p_bed`` as a conserved scalar and :func:`clipped_pore_pressure` keeps it
+between atmospheric pressure and liquefaction (``docs/decisions/pore-pressure-state.md``).
+
+Bed-normal drainage, (63), is applied cell by cell.
 
 (63) gives the bed value of the excess pore pressure of a layer of bed-normal
 thickness h that starts with a uniform excess, drains through its free surface
@@ -20,6 +27,8 @@ derivation.
 import math
 
 from numba import njit
+
+from .gravity import static_normal_stress
 
 # Where the erfc series (fast for large xi) hands over to the eigenfunction series
 # of the same problem (fast for small xi); both converge to round-off in a few
@@ -98,3 +107,56 @@ def ratio_at_age(age, first_term):
     if first_term:
         return bed_ratio_first_term(xi)
     return bed_ratio_series(xi)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def pore_pressure_ratio(
+    scalars, r, c, thickness, g0, pressure_mode, density, first_term
+):
+    """lambda = p_bed / sigma_0 in [0, 1] from the transported scalars.
+
+    ``scalars[0]`` is the undrained pore pressure (``pressure_mode``) or ratio;
+    ``scalars[1]``, if present, the drainage age.
+    """
+    ns = scalars.shape[0]
+    if ns == 0:
+        return 0.0
+    ratio = scalars[0, r, c]
+    if pressure_mode:
+        h = thickness[r, c]
+        ratio = ratio / static_normal_stress(density, g0, h) if h > 0.0 else 0.0
+    if ns > 1:
+        ratio *= ratio_at_age(scalars[1, r, c], first_term)
+    return min(max(ratio, 0.0), 1.0)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def clipped_pore_pressure(value, g0, thickness, pressure_mode, density):
+    """The transported pore pressure (or ratio) clipped to atmospheric below and
+    liquefaction (``lambda = 1``) above; returns ``(value, clipped)``.
+
+    Examples
+    --------
+    >>> clipped_pore_pressure(1.5, 9.0, 1.0, False, 2000.0)
+    (1.0, 1)
+    >>> clipped_pore_pressure(9000.0, 9.0, 1.0, True, 2000.0)
+    (9000.0, 0)
+    """
+    limit = static_normal_stress(density, g0, thickness) if pressure_mode else 1.0
+    if value < 0.0:
+        return 0.0, 1
+    if value > limit:
+        return limit, 1
+    return value, 0
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def aged(age, diffusivity, dt, bed_normal_thickness):
+    """The drainage age ``D t / h^2`` after ``dt`` more seconds of (63).
+
+    Examples
+    --------
+    >>> aged(0.25, 1e-3, 10.0, 0.2)
+    0.5
+    """
+    return age + diffusivity * dt / (bed_normal_thickness * bed_normal_thickness)

@@ -1,0 +1,279 @@
+"""One Runge-Kutta stage of the finite-volume scheme, term by term.
+
+A stage forms ``U_out = a0 U_base + a1 (U_in - dt L(U_in))`` (SSP-RK2:
+``(a0, a1) = (0, 1)`` then ``(1/2, 1/2)``) in three kernels, which
+:class:`landlab_coulomb.stepper.SSPRK2Stepper` calls with the face fluxes, the
+positivity limiter and the internal stresses between them (the map is in
+``docs/numerics.md``):
+
+1. :func:`prepare_stage`: the reconstruction's slopes, ``g_0``, ``lambda`` and
+   the effective friction coefficient of every cell, and the CFL rate;
+2. :func:`explicit_update`: the explicit terms of (19), (39) and (59)/(63) in
+   each cell: flux divergence, gravity along the bed, lateral viscosity,
+   sources, pore-pressure transport and drainage; it leaves the trial velocity
+   before the internal stresses and basal resistance;
+3. :func:`basal_update`: basal resistance (31), projected with ``a1 dt``
+   (``docs/decisions/coulomb-friction-projection.md``), the CFL rate of the
+   result and the running maxima.
+"""
+
+import numpy as np
+from numba import njit, prange
+
+from ..physics.basal_rheology import resist_basal_motion
+from ..physics.coulomb_friction import effective_friction_coefficient
+from ..physics.earth_pressure import mixture_lateral_stress_coefficient
+from ..physics.gravity import (
+    bed_slope_force,
+    free_surface_tilt,
+    normal_gravity,
+    reconstructed_bed_slope,
+)
+from ..physics.kinematics import record_maxima
+from ..physics.lateral_viscosity import lateral_viscous_force
+from ..physics.pore_pressure import aged, clipped_pore_pressure, pore_pressure_ratio
+from ..physics.sources import add_mass_and_momentum, add_scalar
+from ..raster.neighbours import CLOSED, CORE, OPEN, is_wet
+from .fluxes import add_outflow, flux_divergence, scalar_flux_divergence
+from .positivity import upwind_limiters
+from .reconstruction import cell_slopes, zero_slopes
+from .riemann import cfl_rate
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def prepare_stage(
+    state, bed, kinds, geometry, materials, parameters, region, slopes, coefficients
+):
+    """Slopes and :class:`~landlab_coulomb.state.CellCoefficients` of ``state``
+    on the region; returns the largest CFL rate of its core cells (1/s).
+
+    The wave speed is ``sqrt(k_eff g_0 H)`` with ``k = k_pass``, the largest
+    lateral stress coefficient a cell can reach
+    (``docs/decisions/wave-speed-with-k-pass.md``).
+    """
+    thickness = state.thickness
+    dry = parameters.dry_thickness
+    # Unpacked before the parallel loop: numba loses writes made through a
+    # tuple's arrays inside prange (docs/decisions/named-state.md).
+    g0_out, ratio_out, friction_out = coefficients
+    r0, r1, c0, c1 = region
+    rates = np.zeros(max(r1 - r0, 1))
+    for r in prange(r0, r1):
+        for c in range(c0, c1):
+            kind = kinds[r, c]
+            if kind == CLOSED or kind == OPEN:
+                for direction in range(2):
+                    zero_slopes(slopes, direction, r, c)
+                g0_out[r, c] = parameters.gravity
+                ratio_out[r, c] = 0.0
+                friction_out[r, c] = 0.0
+                continue
+            for direction in range(2):
+                cell_slopes(state, bed, kinds, dry, direction, r, c, slopes)
+            h = thickness[r, c]
+            tilt_x = free_surface_tilt(
+                h, geometry.slope_x[r, c], slopes.free_surface[0, r, c],
+                parameters.dx, dry,
+            )  # fmt: skip
+            tilt_y = free_surface_tilt(
+                h, geometry.slope_y[r, c], slopes.free_surface[1, r, c],
+                parameters.dy, dry,
+            )  # fmt: skip
+            g0 = normal_gravity(
+                parameters.gravity, tilt_x, tilt_y, parameters.denominator_floor
+            )
+            g0_out[r, c] = g0
+            lam = pore_pressure_ratio(
+                state.scalars, r, c, thickness, g0, parameters.pressure_mode,
+                parameters.density, parameters.first_term,
+            )  # fmt: skip
+            ratio_out[r, c] = lam
+            friction_out[r, c] = effective_friction_coefficient(
+                lam, materials.tan_bed_friction[r, c]
+            )
+            if kind == CORE and h > 0.0:
+                k_eff = mixture_lateral_stress_coefficient(
+                    materials.k_passive[r, c], lam
+                )
+                rate = cfl_rate(
+                    h, state.x_velocity[r, c], state.y_velocity[r, c], k_eff, g0,
+                    parameters.dx, parameters.dy,
+                )  # fmt: skip
+                rates[r - r0] = max(rates[r - r0], rate)
+    return rates.max()
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def explicit_update(
+    a0, a1, dt, last, base, state_in, state_out, kinds, factor, faces_x, faces_y,
+    slopes, coefficients, stage_coefficients, materials, geometry, parameters,
+    sources, region,
+):  # fmt: skip
+    """The explicit part of a stage on the core cells of the region.
+
+    Writes ``state_out``'s thickness and scalars, its velocity before the
+    internal stresses and basal resistance, and ``stage_coefficients``' lambda
+    and friction coefficient of the result. ``state_out`` may alias ``base``
+    (each cell reads only its own base values). ``last`` marks the stage that
+    ends the step, in which drainage (63) advances the drainage age.
+
+    Returns
+    -------
+    tuple
+        ``(moved, clipped, outflow)``: the number of cells whose thickness
+        changed, the number of pore pressures clipped, and the volume rate out
+        through open faces (m3/s, already limited).
+    """
+    dx, dy = parameters.dx, parameters.dy
+    dry = parameters.dry_thickness
+    # Unpacked before the parallel loop (see prepare_stage).
+    out_h, out_u, out_v, out_s = state_out
+    _, stage_ratio, stage_friction = stage_coefficients
+    r0, r1, c0, c1 = region
+    n = r1 - r0
+    moved_row = np.zeros(n, dtype=np.int64)
+    clipped_row = np.zeros(n, dtype=np.int64)
+    outflow_row = np.zeros(n)
+    ns = state_in.scalars.shape[0]
+    for r in prange(r0, r1):
+        i = r - r0
+        for c in range(c0, c1):
+            if kinds[r, c] != CORE:
+                continue
+            # (19) and the flux part of (39), limited for positivity.
+            limiter = upwind_limiters(faces_x.mass, faces_y.mass, factor, r, c)
+            div_h, div_qx, div_qy = flux_divergence(
+                faces_x, faces_y, limiter, r, c, dx, dy
+            )
+            outflow_row[i] = add_outflow(
+                outflow_row[i], faces_x, faces_y, limiter, kinds, r, c, dx, dy
+            )
+            h_in = state_in.thickness[r, c]
+            h_inner = h_in - dt * div_h
+            # Gravity along the bed, rho g_x h of (39).
+            g0 = coefficients.normal_gravity[r, c]
+            gravity_x, gravity_y = bed_slope_force(
+                parameters.order, g0, h_in, h_inner,
+                reconstructed_bed_slope(
+                    h_in, slopes.free_surface[0, r, c], slopes.thickness[0, r, c],
+                    geometry.slope_x[r, c], dx, dry,
+                ),
+                reconstructed_bed_slope(
+                    h_in, slopes.free_surface[1, r, c], slopes.thickness[1, r, c],
+                    geometry.slope_y[r, c], dy, dry,
+                ),
+            )  # fmt: skip
+            # Lateral viscous stresses, v_f mu h lap(v) of (39).
+            viscous_x, viscous_y = lateral_viscous_force(
+                state_in, kinds, geometry, parameters, r, c
+            )
+            qx = h_in * state_in.x_velocity[r, c] - dt * (
+                div_qx - gravity_x - viscous_x
+            )
+            qy = h_in * state_in.y_velocity[r, c] - dt * (
+                div_qy - gravity_y - viscous_y
+            )
+            h_inner, qx, qy = add_mass_and_momentum(sources, r, c, dt, h_inner, qx, qy)
+
+            h_base = base.thickness[r, c]
+            h_out = a0 * h_base + a1 * h_inner
+            qx = a0 * h_base * base.x_velocity[r, c] + a1 * qx
+            qy = a0 * h_base * base.y_velocity[r, c] + a1 * qy
+            if h_out < 0.0:
+                # Only round-off can get here: the limiter keeps the exact
+                # update non-negative.
+                h_out = 0.0
+            out_h[r, c] = h_out
+            if h_out != h_base:
+                moved_row[i] += 1
+
+            # Pore pressure moves with the material (59) and drains (63).
+            for k in range(ns):
+                content = h_in * state_in.scalars[k, r, c] - dt * (
+                    scalar_flux_divergence(
+                        faces_x, faces_y, limiter, k, r, c, dx, dy
+                    )
+                )
+                content = add_scalar(sources, k, r, c, dt, content)
+                total = a0 * h_base * base.scalars[k, r, c] + a1 * content
+                value = total / h_out if h_out > 0.0 else 0.0
+                if k == 0:
+                    value, clipped = clipped_pore_pressure(
+                        value, g0, h_out, parameters.pressure_mode, parameters.density
+                    )
+                    clipped_row[i] += clipped
+                elif last and parameters.diffusivity > 0.0 and h_out > 0.0:
+                    value = aged(
+                        value, parameters.diffusivity, dt,
+                        geometry.cos_theta[r, c] * h_out,
+                    )  # fmt: skip
+                out_s[k, r, c] = value
+
+            wet = is_wet(h_out, dry)
+            out_u[r, c] = qx / h_out if wet else 0.0
+            out_v[r, c] = qy / h_out if wet else 0.0
+            lam = coefficients.pore_pressure_ratio[r, c]
+            friction = coefficients.friction_coefficient[r, c]
+            if ns > 0 and not is_wet(h_in, dry):
+                # docs/decisions/gravity-with-friction.md: a cell wetted in this
+                # stage has the friction of the material that arrived.
+                lam = pore_pressure_ratio(
+                    state_out.scalars, r, c, state_out.thickness, g0,
+                    parameters.pressure_mode, parameters.density,
+                    parameters.first_term,
+                )  # fmt: skip
+                friction = effective_friction_coefficient(
+                    lam, materials.tan_bed_friction[r, c]
+                )
+            stage_ratio[r, c] = lam
+            stage_friction[r, c] = friction
+    return moved_row.sum(), clipped_row.sum(), outflow_row.sum()
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def basal_update(
+    dt_project, update_maxima, state_in, state_out, kinds, geometry,
+    stage_coefficients, materials, parameters, region, maxima,
+):  # fmt: skip
+    """Basal resistance on the trial velocity of ``state_out`` over
+    ``dt_project``, the running maxima if ``update_maxima``.
+
+    Returns ``(rate, moving)``: the largest CFL rate of the result (1/s) and the
+    number of cells left moving.
+    """
+    out_u, out_v = state_out.x_velocity, state_out.y_velocity
+    r0, r1, c0, c1 = region
+    n = r1 - r0
+    rate_row = np.zeros(n)
+    moved_row = np.zeros(n, dtype=np.int64)
+    for r in prange(r0, r1):
+        i = r - r0
+        for c in range(c0, c1):
+            if kinds[r, c] != CORE:
+                continue
+            h = state_out.thickness[r, c]
+            g0 = stage_coefficients.normal_gravity[r, c]
+            u, v = resist_basal_motion(
+                parameters, geometry, r, c, h, out_u[r, c], out_v[r, c],
+                state_in.x_velocity[r, c],
+                state_in.y_velocity[r, c],
+                stage_coefficients.friction_coefficient[r, c], g0, dt_project,
+            )  # fmt: skip
+            out_u[r, c] = u
+            out_v[r, c] = v
+            if h > 0.0:
+                k_eff = mixture_lateral_stress_coefficient(
+                    materials.k_passive[r, c],
+                    stage_coefficients.pore_pressure_ratio[r, c],
+                )
+                rate = cfl_rate(h, u, v, k_eff, g0, parameters.dx, parameters.dy)
+                rate_row[i] = max(rate_row[i], rate)
+            if update_maxima:
+                record_maxima(
+                    maxima, r, c, h, u, v, geometry.slope_x[r, c],
+                    geometry.slope_y[r, c],
+                )  # fmt: skip
+            if u != 0.0 or v != 0.0:
+                moved_row[i] += 1
+    rate = rate_row.max() if n > 0 else 0.0
+    return rate, moved_row.sum()

@@ -1,0 +1,2 @@
+"""Physics-free linear algebra: the bounded tridiagonal problem of the
+internal-stress projection."""

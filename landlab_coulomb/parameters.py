@@ -1,0 +1,125 @@
+"""The component's parameters: their checks, and the named tuples kernels read.
+
+:class:`Parameters` holds the scalars of the scheme and :class:`Materials` the
+node arrays of the material, both built once by
+:class:`~landlab_coulomb.CoulombMixtureFlow` from its checked arguments.
+"""
+
+import math
+from collections import namedtuple
+
+import numpy as np
+
+from .analytic import earth_pressure_coefficients
+
+#: The scalars every kernel may read. ``order`` (1 or 2) of the reconstruction;
+#: ``curvature``: the centripetal term of (31b); ``pressure_mode``: the first
+#: scalar is ``p_bed`` (True) or ``lambda``; ``first_term``: (63) by its first
+#: term; ``density`` (kg/m3); ``gravity`` (m/s2); ``dry_thickness`` (m); ``dx``,
+#: ``dy`` (m); ``diffusivity`` ``D`` (m2/s); ``drag_coefficient`` ``3 v_f mu /
+#: rho`` and ``viscosity`` ``v_f mu / rho`` (m2/s, 0 without lateral viscosity);
+#: ``denominator_floor`` of ``g_0``; ``rheology``, a
+#: :mod:`~landlab_coulomb.physics.basal_rheology` constant.
+Parameters = namedtuple(
+    "Parameters",
+    "order curvature pressure_mode first_term density gravity dry_thickness dx dy "
+    "diffusivity drag_coefficient viscosity denominator_floor rheology",
+)
+
+#: Node arrays of the material: ``tan(phi_bed)``, ``k_act`` and ``k_pass`` of
+#: (24)/(25) (1 with hydrostatic earth pressure) and ``sin(phi_int)`` (0 then).
+Materials = namedtuple(
+    "Materials", "tan_bed_friction k_active k_passive sin_internal_friction"
+)
+
+#: Floor of ``1 + grad(b) . grad(eta)`` in ``g_0``, so that ``g_0 <= 2 g``
+#: (``docs/decisions/g0-denominator-floor.md``).
+DENOMINATOR_FLOOR = 0.5
+
+
+def unit_interval(x):
+    return 0.0 <= x <= 1.0
+
+
+def check_choice(value, name, choices):
+    """Raise a ValueError naming ``name`` unless ``value`` is one of ``choices``.
+
+    Examples
+    --------
+    >>> check_choice("series", "pore_pressure_diffusion", ("series", "first_term"))
+    >>> check_choice(3, "order", (1, 2))
+    Traceback (most recent call last):
+    ...
+    ValueError: order: must be one of (1, 2), not 3
+    """
+    if value not in choices:
+        raise ValueError(f"{name}: must be one of {choices}, not {value!r}")
+
+
+def checked_number(value, name, allowed, is_allowed):
+    """``float(value)``, or a ValueError naming the parameter and its range.
+
+    Examples
+    --------
+    >>> checked_number("0.5", "cfl", "(0, 1)", lambda x: 0 < x < 1)
+    0.5
+    >>> checked_number(2.0, "cfl", "(0, 1)", lambda x: 0 < x < 1)
+    Traceback (most recent call last):
+    ...
+    ValueError: cfl: must be in (0, 1), not 2.0
+    """
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(
+            f"{name}: must be a number in {allowed}, not {value!r}"
+        ) from None
+    if not math.isfinite(number) or not is_allowed(number):
+        raise ValueError(f"{name}: must be in {allowed}, not {value!r}")
+    return number
+
+
+def tangent_of_angle(angle, name, number_of_nodes, shape):
+    """tan of an angle in degrees given as a float or a node array, as ``shape``.
+
+    Examples
+    --------
+    >>> tangent_of_angle(45.0, "bed_friction_angle", 4, (2, 2)).round(12)
+    array([[1., 1.],
+           [1., 1.]])
+    """
+    values = np.asarray(angle, dtype=float)
+    if values.ndim == 0:
+        values = np.full(number_of_nodes, float(values))
+    elif values.shape != (number_of_nodes,):
+        raise ValueError(
+            f"{name}: must be a float or an array of one value per node "
+            f"({number_of_nodes}), not shape {values.shape}"
+        )
+    if (
+        not np.all(np.isfinite(values))
+        or np.any(values < 0.0)
+        or np.any(values >= 90.0)
+    ):
+        raise ValueError(f"{name}: must be in [0, 90) degrees")
+    return np.tan(np.radians(values)).reshape(shape)
+
+
+def lateral_stress_materials(tan_bed_friction, tan_internal_friction, coulomb):
+    """:class:`Materials` from the friction tangents; ``coulomb`` False gives the
+    hydrostatic closure (``k = 1``, no transverse shear)."""
+    shape = tan_bed_friction.shape
+    if coulomb:
+        k_act, k_pass = earth_pressure_coefficients(
+            np.degrees(np.arctan(tan_internal_friction)),
+            np.degrees(np.arctan(tan_bed_friction)),
+        )
+        return Materials(
+            tan_bed_friction,
+            np.broadcast_to(k_act, shape).copy(),
+            np.broadcast_to(k_pass, shape).copy(),
+            np.sin(np.arctan(tan_internal_friction)),
+        )
+    return Materials(
+        tan_bed_friction, np.ones(shape), np.ones(shape), np.zeros(shape)
+    )

@@ -1,0 +1,116 @@
+"""Gravity and the lateral pressure of (39): ``rho g_x h`` and ``-h d(sigma)/dx``.
+
+On the horizontal raster (``docs/theory.md``) the static basal normal stress
+per unit mass and vertical thickness is
+
+    g_0 = g / (1 + grad(b) . grad(eta)),   eta = b + H,
+
+and gravity with the hydrostatic lateral pressure is ``-g_0 H grad(eta)``
+per unit horizontal area. The finite volumes split it in the well-balanced way
+of the hydrostatic reconstruction (Audusse et al. 2004): the pressure
+``g_0 H^2 / 2`` of each face state (:func:`hydrostatic_pressure`), each side's
+correction between its own and the reconstructed state
+(:func:`reconstruction_correction`), and the bed-slope force of the mass in the
+cell (:func:`bed_slope_force`). Each cell applies its own ``g_0``
+(``docs/decisions/hydrostatic-reconstruction.md``).
+"""
+
+from numba import njit
+
+from ..raster.neighbours import is_wet
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def free_surface_tilt(
+    thickness, bed_slope, free_surface_difference, spacing, dry_thickness
+):
+    """One axis's term of ``grad(b) . grad(eta)``: with the reconstructed
+    free-surface difference in a wet cell; mass arriving in a dry cell is taken
+    as parallel to the bed."""
+    if is_wet(thickness, dry_thickness):
+        return bed_slope * free_surface_difference / spacing
+    return bed_slope * bed_slope
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def normal_gravity(gravity, tilt_x, tilt_y, denominator_floor):
+    """``g_0 = g / (1 + grad(b) . grad(eta))``, the denominator floored at
+    ``denominator_floor`` (``docs/decisions/normal-gravity-floor.md``).
+
+    Examples
+    --------
+    A layer parallel to a 45 degree bed (``grad(b) . grad(eta) = 1``):
+
+    >>> normal_gravity(10.0, 1.0, 0.0, 0.5)
+    5.0
+    """
+    denominator = max(1.0 + (tilt_x + tilt_y), denominator_floor)
+    return gravity / denominator
+
+
+@njit(cache=True, error_model="numpy")
+def static_normal_stress(density, g0, thickness):
+    """``sigma_0 = rho g_0 H`` (Pa), the static basal normal stress; scalars or
+    arrays.
+
+    Examples
+    --------
+    >>> static_normal_stress(2000.0, 9.0, 2.0)
+    36000.0
+    """
+    return density * g0 * thickness
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def hydrostatic_pressure(g0, thickness):
+    """``g_0 H^2 / 2``: the depth-integrated hydrostatic pressure per density.
+
+    Examples
+    --------
+    >>> hydrostatic_pressure(10.0, 2.0)
+    20.0
+    """
+    return 0.5 * g0 * thickness * thickness
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def reconstruction_correction(g_cell, thickness, g_face, thickness_at_face):
+    """A side's pressure correction ``(g_cell H^2 - g_face H*^2) / 2`` between its
+    own face state ``H`` and the hydrostatically reconstructed ``H*``: it carries
+    the bed step, and ``g_cell`` differs from the face's mean ``g_face``.
+
+    Examples
+    --------
+    >>> reconstruction_correction(10.0, 2.0, 10.0, 1.0)
+    15.0
+    """
+    return 0.5 * (
+        g_cell * thickness * thickness - g_face * thickness_at_face * thickness_at_face
+    )
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def bed_slope_force(
+    order, g0, thickness_in, thickness_after_flux, bed_slope_x, bed_slope_y
+):
+    """Force of gravity along the bed on a cell, ``-g_0 H grad(b)`` per unit
+    area and density (m2/s2), the cell part of ``-g_0 H grad(eta)``.
+
+    Gravity acts on the mass present after the flux step, so newly wetted front
+    cells are driven as well as braked; at first order the bed force of the mass
+    already there is in the fluxes (``docs/decisions/gravity-with-friction.md``).
+    """
+    weight = thickness_after_flux if order == 2 else thickness_after_flux - thickness_in
+    return -(g0 * weight * bed_slope_x), -(g0 * weight * bed_slope_y)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def reconstructed_bed_slope(
+    thickness, slope_free_surface, slope_thickness, bed_slope, spacing, dry_thickness
+):
+    """The bed slope the fluxes saw in a cell: free-surface minus thickness
+    difference (exact on planes, well-balanced at rest); for a cell that was
+    dry, the bed gradient under the arriving mass."""
+    if is_wet(thickness, dry_thickness):
+        return (slope_free_surface - slope_thickness) / spacing
+    return bed_slope

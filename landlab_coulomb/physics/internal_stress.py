@@ -1,0 +1,251 @@
+"""Earth pressure (24)/(25) and transverse shear (30) as a bounded projection.
+
+Both are internal stresses of the granular solid that resist the relative
+motion of neighbouring columns, bounded by Coulomb failure. They act after the
+explicit stage update and before basal friction (``docs/numerics.md``):
+
+- **normal** (earth pressure): each face's deviatoric force within the bounds of
+  :func:`.earth_pressure.normal_force_bounds`, on the velocity component normal
+  to the face;
+- **shear**: each face's tangential force within
+  :func:`.transverse_shear.shear_force_bound`, with ``k P`` from the normal
+  solve, on the tangential component.
+
+Along one grid row (or column) the wet core cells form a chain. With ``s_j = dt
+/ (H_j dx)`` the post-step velocity is ``u_j = u*_j + s_j (F_{j-1/2} -
+F_{j+1/2})``, and the forces solve the bounded problem of
+:mod:`landlab_coulomb.linalg.bounded_tridiagonal`, whose optimality conditions
+are the Coulomb rules on every face: active while extending, passive while
+compressing, locked otherwise. The projection conserves momentum and never adds
+kinetic energy.
+
+A closed neighbour is an immovable wall; a dry, open or looped neighbour ends
+the chain freely. Material at rest is projected like the rest
+(``docs/decisions/bounded-projection.md``).
+"""
+
+import numpy as np
+from numba import njit, prange
+
+from ..linalg.bounded_tridiagonal import WORK_ROWS, bounded_chain_forces
+from ..raster.neighbours import CLOSED, CORE, is_wet
+from .earth_pressure import face_solid_pressure, normal_force_bounds, solid_pressure
+from .transverse_shear import shear_force_bound
+
+# Rows of a chain's scratch space.
+STEP, STRAIN, SPARE, LOWER, UPPER, EXPLICIT, FORCE, ACTIVE = range(8)
+WORK = 8
+SCRATCH_ROWS = WORK + WORK_ROWS
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def chain_cell(direction, line, position):
+    """(row, column) of ``position`` along grid line ``line`` (a row if
+    ``direction`` is 0, a column if 1)."""
+    return (line, position) if direction == 0 else (position, line)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def in_chain(kinds, thickness, dry_thickness, direction, line, position):
+    """Whether the cell at ``position`` of grid line ``line`` is a wet core cell."""
+    r, c = chain_cell(direction, line, position)
+    return kinds[r, c] == CORE and is_wet(thickness[r, c], dry_thickness)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def next_chain(kinds, thickness, dry_thickness, direction, line, position, last):
+    """``(start, stop)`` of the first chain at or after ``position`` and before
+    ``last``; ``start == last`` if there is none."""
+    while position < last and not in_chain(
+        kinds, thickness, dry_thickness, direction, line, position
+    ):
+        position += 1
+    start = position
+    while position < last and in_chain(
+        kinds, thickness, dry_thickness, direction, line, position
+    ):
+        position += 1
+    return start, position
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def chain_strain(direction, line, start, n, velocity, strain):
+    """``u_j - u_{j-1}`` on the chain's faces ``0..n``; the outside is at rest."""
+    for f in range(n + 1):
+        low_r, low_c = chain_cell(direction, line, start - 1 + f)
+        high_r, high_c = chain_cell(direction, line, start + f)
+        low = velocity[low_r, low_c] if f > 0 else 0.0
+        high = velocity[high_r, high_c] if f < n else 0.0
+        strain[f] = high - low
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _face_properties(
+    direction, line, start, f, n, thickness, coefficients, kinds, materials, cos_theta
+):
+    """``(wall_or_inside, P, k_act, k_pass, sin(phi_int), cos(theta))`` of face f;
+    the chain's end faces count only against a closed node (a wall)."""
+    ratio = coefficients.pore_pressure_ratio
+    g0 = coefficients.normal_gravity
+    ra, ca = chain_cell(direction, line, start - 1 + f)
+    rb, cb = chain_cell(direction, line, start + f)
+    if f == 0 or f == n:
+        rw, cw = (ra, ca) if f == 0 else (rb, cb)
+        rc, cc = (rb, cb) if f == 0 else (ra, ca)
+        if kinds[rw, cw] != CLOSED:
+            return False, 0.0, 0.0, 0.0, 0.0, 0.0
+        pressure = solid_pressure(thickness[rc, cc], ratio[rc, cc], g0[rc, cc])
+        return (
+            True, pressure, materials.k_active[rc, cc], materials.k_passive[rc, cc],
+            materials.sin_internal_friction[rc, cc], cos_theta[rc, cc],
+        )  # fmt: skip
+    pressure = face_solid_pressure(
+        solid_pressure(thickness[ra, ca], ratio[ra, ca], g0[ra, ca]),
+        solid_pressure(thickness[rb, cb], ratio[rb, cb], g0[rb, cb]),
+    )
+    k_act = 0.5 * (materials.k_active[ra, ca] + materials.k_active[rb, cb])
+    k_pass = 0.5 * (materials.k_passive[ra, ca] + materials.k_passive[rb, cb])
+    sin_phi = 0.5 * (
+        materials.sin_internal_friction[ra, ca]
+        + materials.sin_internal_friction[rb, cb]
+    )
+    cos_bed = 0.5 * (cos_theta[ra, ca] + cos_theta[rb, cb])
+    return True, pressure, k_act, k_pass, sin_phi, cos_bed
+
+
+@njit(cache=True, error_model="numpy")
+def assemble_chain(
+    direction, shear, line, start, stop, thickness, coefficients, kinds, materials,
+    cos_theta, velocity, memory, dt, spacing, scratch,
+):  # fmt: skip
+    """Steps, bounds, the explicit part (applied to ``velocity``), strains and the
+    warm start of the chain ``start:stop`` in ``scratch``."""
+    n = stop - start
+    nf = n + 1
+    step = scratch[STEP, :n]
+    lower, upper = scratch[LOWER, :nf], scratch[UPPER, :nf]
+    explicit, force, active = scratch[EXPLICIT, :nf], scratch[FORCE, :nf], scratch[
+        ACTIVE, :nf
+    ]
+    for j in range(n):
+        r, c = chain_cell(direction, line, start + j)
+        step[j] = dt / (thickness[r, c] * spacing)
+    # Face f lies between chain cells f - 1 and f and is stored at the first.
+    for f in range(nf):
+        lower[f] = upper[f] = explicit[f] = 0.0
+        face, pressure, k_act, k_pass, sin_phi, cos_bed = _face_properties(
+            direction, line, start, f, n, thickness, coefficients, kinds,
+            materials, cos_theta,
+        )  # fmt: skip
+        if not face:
+            continue
+        if shear:
+            low_r, low_c = chain_cell(direction, line, start - 1 + f)
+            tau = shear_force_bound(
+                sin_phi, cos_bed, pressure, memory.normal_force[low_r, low_c]
+            )
+            lower[f] = -tau
+            upper[f] = tau
+        else:
+            explicit[f], lower[f], upper[f] = normal_force_bounds(
+                pressure, k_act, k_pass
+            )
+    for j in range(n):
+        r, c = chain_cell(direction, line, start + j)
+        velocity[r, c] += step[j] * (explicit[j] - explicit[j + 1])
+    chain_strain(direction, line, start, n, velocity, scratch[STRAIN, :nf])
+    # The last forces on these faces start the iteration.
+    for f in range(nf):
+        low_r, low_c = chain_cell(direction, line, start - 1 + f)
+        if shear:
+            force[f] = memory.shear_force[low_r, low_c]
+            active[f] = memory.shear_active[low_r, low_c]
+        else:
+            force[f] = memory.normal_force[low_r, low_c] - explicit[f]
+            active[f] = memory.normal_active[low_r, low_c]
+
+
+@njit(cache=True, error_model="numpy")
+def apply_chain_forces(direction, shear, line, start, stop, velocity, memory, scratch):
+    """Apply the chain's forces in ``scratch`` to ``velocity`` and keep them, with
+    their active set, in ``memory`` for the next projection."""
+    n = stop - start
+    nf = n + 1
+    step = scratch[STEP, :n]
+    explicit, force, active = scratch[EXPLICIT, :nf], scratch[FORCE, :nf], scratch[
+        ACTIVE, :nf
+    ]
+    for j in range(n):
+        r, c = chain_cell(direction, line, start + j)
+        velocity[r, c] += step[j] * (force[j] - force[j + 1])
+    for f in range(nf):
+        r, c = chain_cell(direction, line, start - 1 + f)
+        if shear:
+            memory.shear_force[r, c] = force[f]
+            memory.shear_active[r, c] = active[f]
+        else:
+            memory.normal_force[r, c] = explicit[f] + force[f]
+            memory.normal_active[r, c] = active[f]
+
+
+@njit(cache=True, error_model="numpy")
+def _project_chain(
+    direction, shear, line, start, stop, thickness, coefficients, kinds, materials,
+    cos_theta, velocity, memory, dt, spacing, scratch,
+):  # fmt: skip
+    """Assemble, solve and apply one chain; 1 if the solver did not settle."""
+    assemble_chain(
+        direction, shear, line, start, stop, thickness, coefficients, kinds,
+        materials, cos_theta, velocity, memory, dt, spacing, scratch,
+    )  # fmt: skip
+    n = stop - start
+    nf = n + 1
+    iterations = bounded_chain_forces(
+        scratch[STEP, :n], scratch[STRAIN, :nf], scratch[LOWER, :nf],
+        scratch[UPPER, :nf], scratch[FORCE, :nf], scratch[ACTIVE, :nf],
+        scratch[WORK:],
+    )  # fmt: skip
+    apply_chain_forces(direction, shear, line, start, stop, velocity, memory, scratch)
+    return 1 if iterations < 0 else 0
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def internal_stress_pass(
+    direction, shear, thickness, coefficients, kinds, materials, cos_theta,
+    velocity, memory, dt, dry_thickness, spacing, region,
+):  # fmt: skip
+    """Project one velocity component along the chains of one direction.
+
+    ``direction`` 0: chains along rows, faces ``(r, c)|(r, c + 1)`` stored at
+    ``[r, c]``; 1: along columns, faces ``(r, c)|(r + 1, c)``. ``shear`` False:
+    earth pressure on the normal component; True: transverse shear on the
+    tangential component, bounded with the normal forces of the same faces in
+    ``memory`` (a :class:`~landlab_coulomb.state.StressMemory`, which keeps each
+    face's last forces and active sets to start the next projection).
+    ``coefficients`` gives ``g_0`` and ``lambda`` (a
+    :class:`~landlab_coulomb.state.CellCoefficients`), ``materials`` ``k_act``,
+    ``k_pass`` and ``sin(phi_int)``. ``velocity`` is updated in place on the
+    region's wet core cells.
+
+    Returns the number of chains whose active-set iteration did not settle.
+    """
+    r0, r1, c0, c1 = region
+    if direction == 0:
+        lines, first, last = (r0, r1), c0, c1
+    else:
+        lines, first, last = (c0, c1), r0, r1
+    unsettled = np.zeros(lines[1] - lines[0], dtype=np.int64)
+    for line in prange(lines[0], lines[1]):
+        scratch = np.empty((SCRATCH_ROWS, last - first + 2))
+        position = first
+        while position < last:
+            start, position = next_chain(
+                kinds, thickness, dry_thickness, direction, line, position, last
+            )
+            if start < position:
+                unsettled[line - lines[0]] += _project_chain(
+                    direction, shear, line, start, position, thickness,
+                    coefficients, kinds, materials, cos_theta, velocity, memory,
+                    dt, spacing, scratch,
+                )  # fmt: skip
+    return unsettled.sum()

@@ -1,0 +1,38 @@
+"""Tangency to the bed: the along-bed speed, and the running maxima that use it.
+
+The velocity is tangent to the bed, so its vertical component is ``u . grad b``
+and the along-bed speed is ``|V| = sqrt(|u|^2 + (u . grad b)^2)``
+(``docs/theory.md``).
+"""
+
+import math
+
+from numba import njit
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def along_bed_speed(u, v, slope_x, slope_y):
+    """``|V|`` of the horizontal velocity ``(u, v)`` on a bed of gradient
+    ``(slope_x, slope_y)``.
+
+    Examples
+    --------
+    >>> along_bed_speed(3.0, 0.0, 4.0 / 3.0, 0.0)
+    5.0
+    """
+    vertical = u * slope_x + v * slope_y
+    return math.sqrt(u * u + v * v + vertical * vertical)
+
+
+@njit(cache=True, error_model="numpy")
+def record_maxima(maxima, r, c, thickness, u, v, slope_x, slope_y):
+    """Raise the running maxima of thickness and along-bed speed at ``(r, c)``.
+
+    Not inlined, so that its writes through ``maxima`` hold inside a parallel
+    loop (``docs/decisions/named-state.md``).
+    """
+    if thickness > maxima.thickness[r, c]:
+        maxima.thickness[r, c] = thickness
+    speed = along_bed_speed(u, v, slope_x, slope_y)
+    if speed > maxima.speed[r, c]:
+        maxima.speed[r, c] = speed

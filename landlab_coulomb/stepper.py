@@ -1,0 +1,278 @@
+"""SSP-RK2 time stepping: the CFL step, the redo, and the time accounting.
+
+The stepper owns the solver's working arrays and advances a
+:class:`~landlab_coulomb.state.FlowState` on a raster of node kinds through a
+backend (:mod:`landlab_coulomb.backends`). It knows nothing of Landlab grids or
+fields, so it can be driven, and tested, on plain arrays;
+:class:`~landlab_coulomb.CoulombMixtureFlow` binds the grid's fields to it.
+
+One sub-step (``docs/numerics.md``):
+
+1. bed geometry, slopes and cell coefficients on the region; the step from the
+   CFL condition and the explicit viscous limit;
+2. stage 1 (``a0 = 0, a1 = 1``); if it broke CFL 1, redo it with a smaller step
+   (``docs/decisions/cfl-redo.md``);
+3. stage 2 (``a0 = a1 = 1/2``);
+4. basal viscous drag over the whole step;
+5. the new wet box.
+"""
+
+import math
+
+import numpy as np
+
+from .backends import get_backend
+from .physics import lateral_viscosity
+from .raster.neighbours import copy_planes_to_ghosts, looped_twins
+from .raster.wet_region import face_regions, grown, is_empty, union, update_region
+from .state import (
+    CellCoefficients,
+    FlowState,
+    RunningMaxima,
+    new_stress_memory,
+    no_sources,
+    zeros_bed_geometry,
+    zeros_faces,
+    zeros_slopes,
+    zeros_state,
+)
+
+
+class SSPRK2Stepper:
+    """Second-order strong-stability-preserving Runge-Kutta steps of the flow.
+
+    Parameters
+    ----------
+    kinds : ndarray of int8, shape (nrows, ncols)
+        Node kinds (:mod:`landlab_coulomb.raster.neighbours`).
+    parameters : Parameters
+        The scheme's scalars (:mod:`landlab_coulomb.parameters`).
+    materials : Materials
+        The material's node arrays.
+    cfl : float
+        Courant number in (0, 1).
+    internal_stress : bool
+        Apply earth pressure and transverse shear (the Coulomb closure).
+    backend : str or backend, optional
+        The kernel set.
+    """
+
+    def __init__(
+        self, kinds, parameters, materials, cfl, internal_stress, backend="numba-cpu"
+    ):
+        shape = kinds.shape
+        self.shape = shape
+        self.kinds = kinds
+        self.parameters = parameters
+        self.materials = materials
+        self.cfl = cfl
+        self.internal_stress = internal_stress
+        self.backend = get_backend(backend)
+        self.ghost, self.twin = looped_twins(kinds)
+        self.looped = self.ghost.size > 0
+        self.sources = no_sources()
+
+        self.geometry = zeros_bed_geometry(shape)
+        self.coefficients = CellCoefficients(
+            np.full(shape, parameters.gravity), np.zeros(shape), np.zeros(shape)
+        )
+        # Lambda and friction of each stage's output (internal stresses act
+        # before basal resistance); g_0 is the stage input's.
+        self.stage_coefficients = CellCoefficients(
+            self.coefficients.normal_gravity, np.zeros(shape), np.zeros(shape)
+        )
+        self.factor = np.ones(shape)
+        self.start_velocity = (np.zeros(shape), np.zeros(shape))
+        self.stress_memory = (new_stress_memory(shape), new_stress_memory(shape))
+        # The undrained pore pressure (or ratio), and the drainage age when
+        # pore pressure drains.
+        self.scalars = np.zeros((2, *shape))
+        self.set_scalar_count(0)
+        self.bed = None
+        self.thickness = self.x_velocity = self.y_velocity = None
+        self.maxima = None
+
+        self.time = 0.0
+        self.outflow = 0.0
+        self.is_at_rest = False
+        self.pore_pressure_clips = 0
+        self.redone_steps = 0
+        self.substeps = 0
+        self.unsettled_projections = 0
+        self.box = (0, 0, 0, 0)
+
+    # -- state ------------------------------------------------------------------
+
+    def bind(self, bed, thickness, x_velocity, y_velocity, max_thickness, max_speed):
+        """Work on these ``(nrows, ncols)`` arrays (in place)."""
+        self.bed = bed
+        self.thickness = thickness
+        self.x_velocity = x_velocity
+        self.y_velocity = y_velocity
+        self.maxima = RunningMaxima(max_thickness, max_speed)
+
+    def set_scalar_count(self, count):
+        """Transport ``count`` scalars (0, 1 or 2) from now on."""
+        shape = self.shape
+        self.scalar_count = count
+        self.stage_state = zeros_state(shape, count)
+        self.slopes = zeros_slopes(shape, count)
+        self.faces = (zeros_faces(shape, count), zeros_faces(shape, count))
+
+    @property
+    def state(self):
+        """The :class:`~landlab_coulomb.state.FlowState` at the start of a step."""
+        return FlowState(
+            self.thickness, self.x_velocity, self.y_velocity,
+            self.scalars[: self.scalar_count],
+        )  # fmt: skip
+
+    def copy_to_ghosts(self, *arrays):
+        """Looped ghosts take their twins' values, in every plane of each array."""
+        if self.looped:
+            copy_planes_to_ghosts(arrays, self.ghost, self.twin, self.shape)
+
+    def find_wet_box(self, region=None):
+        """The wet bounding box, searched in ``region`` (all of the raster)."""
+        region = (0, self.shape[0], 0, self.shape[1]) if region is None else region
+        self.box = self.backend.wet_bounding_box(self.thickness, self.kinds, *region)
+
+    def region(self):
+        """Cells updated in the next sub-step."""
+        return update_region(self.box, self.shape, self.looped)
+
+    # -- the scheme ---------------------------------------------------------------
+
+    def update_geometry(self, region):
+        p = self.parameters
+        self.backend.bed_geometry(
+            self.bed, self.kinds, p.dx, p.dy, region, self.geometry
+        )
+
+    def prepare(self, state, region):
+        """Slopes and cell coefficients on the region grown by one; returns the
+        largest CFL rate of ``state``."""
+        rate = self.backend.prepare_stage(
+            state, self.bed, self.kinds, self.geometry, self.materials,
+            self.parameters, grown(region, self.shape), self.slopes,
+            self.coefficients,
+        )  # fmt: skip
+        self.copy_to_ghosts(*self.slopes, *self.coefficients)
+        return rate
+
+    def stable_step(self, rate):
+        """The CFL step for ``rate``, and the explicit lateral-viscosity limit."""
+        dt = self.cfl / rate if rate > 0.0 else math.inf
+        p = self.parameters
+        if p.viscosity > 0.0:
+            dt = min(dt, lateral_viscosity.stable_step(p.viscosity, p.dx, p.dy))
+        return dt
+
+    def calc_time_step(self):
+        """Largest stable step (s) for the current state; ``inf`` if dry."""
+        region = self.region()
+        if is_empty(region):
+            return math.inf
+        self.update_geometry(grown(region, self.shape))
+        return self.stable_step(self.prepare(self.state, region))
+
+    def stage(self, a0, a1, dt, state_in, state_out, region, last):
+        """One stage; :meth:`prepare` must have run on ``state_in``. Returns
+        ``(rate, moved, clipped, outflow)``."""
+        backend = self.backend
+        p = self.parameters
+        for direction, spacing, faces_region in zip(
+            (0, 1), (p.dx, p.dy), face_regions(region), strict=True
+        ):
+            backend.face_fluxes(
+                direction, state_in, self.bed, self.kinds, self.slopes,
+                self.coefficients, p, spacing, faces_region, self.faces[direction],
+            )  # fmt: skip
+        backend.draining_factors(
+            state_in.thickness, self.kinds, self.faces[0].mass, self.faces[1].mass,
+            dt, p.dx, p.dy, region, self.factor,
+        )  # fmt: skip
+        self.copy_to_ghosts(self.factor)
+        moved, clipped, outflow = backend.explicit_update(
+            a0, a1, dt, last, self.state, state_in, state_out, self.kinds,
+            self.factor, self.faces[0], self.faces[1], self.slopes,
+            self.coefficients, self.stage_coefficients, self.materials,
+            self.geometry, p, self.sources, region,
+        )  # fmt: skip
+        if self.internal_stress:
+            self.unsettled_projections += backend.internal_stresses(
+                a1 * dt, state_in, state_out, self.stage_coefficients, self.kinds,
+                self.materials, self.geometry, self.stress_memory, p, region,
+            )  # fmt: skip
+        # With drag, the maxima are taken after the drag step.
+        maxima = last and p.drag_coefficient == 0.0
+        rate, moving = backend.basal_update(
+            a1 * dt, maxima, state_in, state_out, self.kinds, self.geometry,
+            self.stage_coefficients, self.materials, p, region, self.maxima,
+        )  # fmt: skip
+        self.copy_to_ghosts(*state_out)
+        return rate, moved + moving, clipped, outflow
+
+    def substep(self, dt_max):
+        """One SSP-RK2 step of at most ``dt_max``; returns ``(dt, moved)``."""
+        region = self.region()
+        if is_empty(region):
+            return dt_max, 0
+        ring = grown(region, self.shape)
+        self.update_geometry(ring)
+        state0 = self.state
+        dt = min(dt_max, self.stable_step(self.prepare(state0, region)))
+
+        # Stage 1 writes U1 on the region; the ring around it is dry and at rest.
+        ra, rb, ca, cb = ring
+        state1 = self.stage_state
+        drag = self.parameters.drag_coefficient > 0.0
+        if drag:
+            for start, now in zip(
+                self.start_velocity, (self.x_velocity, self.y_velocity), strict=True
+            ):
+                start[ra:rb, ca:cb] = now[ra:rb, ca:cb]
+        for target, source in zip(state1, state0, strict=True):
+            target[..., ra:rb, ca:cb] = source[..., ra:rb, ca:cb]
+        while True:
+            rate1, _, clipped1, out1 = self.stage(
+                0.0, 1.0, dt, state0, state1, region, last=False
+            )
+            if rate1 * dt <= 1.0:
+                break
+            self.redone_steps += 1
+            dt = min(dt, self.cfl / rate1)
+        self.prepare(state1, region)
+        _, moved, clipped2, out2 = self.stage(
+            0.5, 0.5, dt, state1, state0, region, last=True
+        )
+        if drag:
+            self.backend.basal_drag(
+                state0, *self.start_velocity, self.geometry, self.kinds,
+                self.parameters, dt, region, self.maxima,
+            )  # fmt: skip
+            self.copy_to_ghosts(self.x_velocity, self.y_velocity)
+        self.substeps += 1
+        self.outflow += 0.5 * dt * (out1 + out2)
+        self.pore_pressure_clips += int(clipped1 + clipped2)
+        self.find_wet_box(region)
+        return dt, moved
+
+    def advance(self, duration, stop_at_rest):
+        """Sub-step through ``duration`` seconds (or to rest); returns
+        ``(elapsed, touched)``, ``touched`` the union of the regions updated."""
+        touched = self.region()
+        elapsed = 0.0
+        while elapsed < duration:
+            touched = union(touched, self.region())
+            remaining = duration - elapsed
+            dt, moved = self.substep(remaining)
+            if remaining - dt <= 1e-12 * duration:
+                dt = remaining
+            elapsed += dt
+            self.time += dt
+            self.is_at_rest = moved == 0
+            if stop_at_rest and self.is_at_rest:
+                break
+        return elapsed, touched
+
