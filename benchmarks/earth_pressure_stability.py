@@ -45,9 +45,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numba  # noqa: E402
 import numpy as np  # noqa: E402
-from landlab import RasterModelGrid  # noqa: E402
-
 from explicit_switch import ExplicitSwitch  # noqa: E402
+from landlab import RasterModelGrid  # noqa: E402
 
 from landlab_coulomb import CoulombMixtureFlow  # noqa: E402
 from landlab_coulomb.analytic import earth_pressure_coefficients  # noqa: E402

@@ -6,9 +6,10 @@ and a collapsing column thins with refinement instead of converging
 (``docs/earth_pressure_stability.md``). It is kept here, outside the package,
 for that study: :class:`ExplicitSwitch` is the package's numba CPU kernel set
 with the earth-pressure pass replaced; the bounds, the explicit part and the
-force bookkeeping are the package's own (:mod:`landlab_coulomb.physics.internal_stress`).
+force bookkeeping are the package's own
+(:mod:`landlab_coulomb.physics.internal_stress`).
 
-Use: ``CoulombMixtureFlow(grid, earth_pressure="coulomb", backend=ExplicitSwitch())``.
+Use: ``CoulombMixtureFlow(grid, backend=ExplicitSwitch())``.
 """
 
 import numpy as np
@@ -23,6 +24,7 @@ from landlab_coulomb.physics.internal_stress import (
     UPPER,
     apply_chain_forces,
     assemble_chain,
+    chain_lines,
     chain_strain,
     next_chain,
 )
@@ -35,12 +37,8 @@ def explicit_switch_pass(
 ):  # fmt: skip
     """Earth pressure along the chains of one direction, each face at the bound
     that the sign of its strain in ``start_velocity`` selects (0 if none)."""
-    r0, r1, c0, c1 = region
-    if direction == 0:
-        lines, first, last = (r0, r1), c0, c1
-    else:
-        lines, first, last = (c0, c1), r0, r1
-    for line in prange(lines[0], lines[1]):
+    first_line, last_line, first, last = chain_lines(direction, region)
+    for line in prange(first_line, last_line):
         scratch = np.empty((SCRATCH_ROWS, last - first + 2))
         position = first
         while position < last:

@@ -18,6 +18,8 @@ MODULES = (
     "landlab_coulomb.scaling",
     "landlab_coulomb.scenes",
     "landlab_coulomb.cli",
+    "landlab_coulomb.stepper",
+    "landlab_coulomb.backends",
 )
 OUTPUT = Path(__file__).resolve().parent / "api.md"
 

@@ -598,9 +598,7 @@ class CoulombMixtureFlow(Component):
             self._bed[:] = self._grid.at_node["topographic__elevation"].reshape(
                 self._shape
             )
-            stepper.copy_to_ghosts(
-                self._bed, *stepper.state[:3], stepper.scalars
-            )
+            stepper.copy_to_ghosts(self._bed, *stepper.state[:3], stepper.scalars)
         stepper.find_wet_box()
 
     def _static_normal_stress(self):

@@ -120,6 +120,4 @@ def lateral_stress_materials(tan_bed_friction, tan_internal_friction, coulomb):
             np.broadcast_to(k_pass, shape).copy(),
             np.sin(np.arctan(tan_internal_friction)),
         )
-    return Materials(
-        tan_bed_friction, np.ones(shape), np.ones(shape), np.zeros(shape)
-    )
+    return Materials(tan_bed_friction, np.ones(shape), np.ones(shape), np.zeros(shape))

@@ -55,9 +55,7 @@ RunningMaxima = namedtuple("RunningMaxima", "thickness speed")
 #: Mass sources of a stage, per unit horizontal area and time: thickness (m/s),
 #: momentum (m2/s2) and scalar content (scalar units x m/s); ``active`` False
 #: skips them (the default: no source).
-Sources = namedtuple(
-    "Sources", "active thickness x_momentum y_momentum scalars"
-)
+Sources = namedtuple("Sources", "active thickness x_momentum y_momentum scalars")
 
 
 def zeros_state(shape, scalar_count):

@@ -71,6 +71,7 @@ class SSPRK2Stepper:
         self.ghost, self.twin = looped_twins(kinds)
         self.looped = self.ghost.size > 0
         self.sources = no_sources()
+        self.source_box = (0, 0, 0, 0)
 
         self.geometry = zeros_bed_geometry(shape)
         self.coefficients = CellCoefficients(
@@ -137,9 +138,29 @@ class SSPRK2Stepper:
         region = (0, self.shape[0], 0, self.shape[1]) if region is None else region
         self.box = self.backend.wet_bounding_box(self.thickness, self.kinds, *region)
 
+    def set_sources(self, sources):
+        """Add ``sources`` (a :class:`~landlab_coulomb.state.Sources`) in every
+        stage from now on; the cells where any of its rates is not zero are
+        updated in every sub-step, wet or not."""
+        self.sources = sources
+        self.source_box = (0, 0, 0, 0)
+        if sources.active:
+            rates = (
+                sources.thickness, sources.x_momentum, sources.y_momentum,
+                *sources.scalars,
+            )  # fmt: skip
+            rows, cols = np.nonzero(np.any([rate != 0.0 for rate in rates], axis=0))
+            if rows.size:
+                self.source_box = (
+                    int(rows.min()), int(rows.max()) + 1,
+                    int(cols.min()), int(cols.max()) + 1,
+                )  # fmt: skip
+
     def region(self):
-        """Cells updated in the next sub-step."""
-        return update_region(self.box, self.shape, self.looped)
+        """Cells updated in the next sub-step: around the wet box and the
+        sources."""
+        box = union(self.box, self.source_box)
+        return update_region(box, self.shape, self.looped)
 
     # -- the scheme ---------------------------------------------------------------
 
@@ -275,4 +296,3 @@ class SSPRK2Stepper:
             if stop_at_rest and self.is_at_rest:
                 break
         return elapsed, touched
-

@@ -1,8 +1,14 @@
 """Shared test set-up."""
 
+import sys
+from pathlib import Path
+
 import numba
 import numpy as np
 import pytest
+
+# Study-only kernels (the explicit switch of earth pressure) live in benchmarks/.
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
 
 
 @pytest.fixture(autouse=True)

@@ -8,6 +8,7 @@ import copy
 
 import numpy as np
 import pytest
+from explicit_switch import ExplicitSwitch
 from landlab import FieldError, HexModelGrid, RasterModelGrid, registry
 
 from landlab_coulomb import CoulombMixtureFlow
@@ -308,7 +309,7 @@ def test_non_raster_grid_raises():
     "kwargs",
     [
         {"earth_pressure": "coulomb"},
-        {"earth_pressure": "coulomb_explicit_switch"},
+        {"earth_pressure": "coulomb", "backend": ExplicitSwitch()},
         {"earth_pressure": "coulomb", "hydraulic_diffusivity": 1e-4,
          "pore_pressure_ratio": 0.5},
         {"earth_pressure": "coulomb", "fluid_viscosity": 0.1},

@@ -8,6 +8,7 @@ in ``test_pore_pressure_and_viscosity.py``.
 
 import numpy as np
 from conftest import smooth_noise
+from explicit_switch import ExplicitSwitch
 from landlab import RasterModelGrid
 
 from landlab_coulomb import CoulombMixtureFlow
@@ -16,6 +17,14 @@ from landlab_coulomb import analytic as an
 ZETA, DELTA, PHI_INT = 20.0, 12.0, 30.0
 L0, H0 = 50.0, 5.0  # half-length and centre bed-normal thickness (m)
 CAP_TIMES = (2.0, 4.0, 6.0, 8.0)
+
+# The closures of the stability study; the explicit switch is the study-only
+# kernel set of benchmarks/explicit_switch.py.
+CLOSURES = {
+    "coulomb": {"earth_pressure": "coulomb"},
+    "hydrostatic": {"earth_pressure": "hydrostatic"},
+    "coulomb_explicit_switch": {"backend": ExplicitSwitch()},
+}
 
 
 def _cap_run(earth_pressure, spacing=1.0):
@@ -165,7 +174,7 @@ def test_internal_stresses_do_not_add_energy():
     assert losses["coulomb"] > losses["hydrostatic"] > 0.0
 
 
-def _column_collapse(cells_per_width, earth_pressure, max_time):
+def _column_collapse(cells_per_width, closure, max_time):
     """A 1 m x 1 m dry column (phi_int = 40, phi_bed = 30 deg) against a closed
     wall on flat ground, uniform across a looped strip, 4 m of run. Returns
     ``(at_rest, max_thickness, runout_99, far_end)`` of the core row: the
@@ -185,7 +194,7 @@ def _column_collapse(cells_per_width, earth_pressure, max_time):
         grid,
         internal_friction_angle=40.0,
         bed_friction_angle=30.0,
-        earth_pressure=earth_pressure,
+        **CLOSURES[closure],
     )
     flow.run_until_rest(max_time)
     assert flow.unsettled_projection_count == 0

@@ -43,7 +43,7 @@ from landlab import RasterModelGrid
 
 from landlab_coulomb import CoulombMixtureFlow
 from landlab_coulomb import analytic as an
-from landlab_coulomb.numerics.friction import coulomb_deceleration
+from landlab_coulomb.physics.coulomb_friction import coulomb_deceleration
 
 G = 9.80665
 RHO = 2000.0
@@ -1297,7 +1297,9 @@ def test_skipping_scalar_transport_changes_nothing(mode):
     """
     plain, flow_plain = _shortcut_scene(False, mode=mode)
     forced, flow_forced = _shortcut_scene(True, mode=mode)
-    assert flow_plain._nscalars == 0 and flow_forced._nscalars == 1
+    assert (
+        flow_plain._stepper.scalar_count == 0 and flow_forced._stepper.scalar_count == 1
+    )
     for a, b in zip(_flow_part(plain), _flow_part(forced), strict=True):
         assert np.array_equal(a, b)
     node = ISOLATED[0] * 40 + ISOLATED[1]
@@ -1317,7 +1319,10 @@ def test_skipping_drainage_changes_nothing(mode):
     drains: h/sqrt(4Dt) = 0.035 after 2 s, lambda = 6e-216 vs 0.1)."""
     still, flow_still = _shortcut_scene(True, diffusivity=0.0, mode=mode)
     drained, flow_drained = _shortcut_scene(True, diffusivity=0.01, mode=mode)
-    assert flow_still._nscalars == 1 and flow_drained._nscalars == 2
+    assert (
+        flow_still._stepper.scalar_count == 1
+        and flow_drained._stepper.scalar_count == 2
+    )
     for a, b in zip(_flow_part(still), _flow_part(drained), strict=True):
         assert np.array_equal(a, b)
     node = ISOLATED[0] * 40 + ISOLATED[1]

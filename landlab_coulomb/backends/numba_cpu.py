@@ -29,11 +29,9 @@ class NumbaCPU:
     ):  # fmt: skip
         """Earth pressure (24)/(25) on the velocity component normal to the
         faces of ``direction``; returns the unsettled chains."""
-        velocity = (state_out.x_velocity, state_out.y_velocity)[direction]
-        return internal_stress_pass(
-            direction, False, state_out.thickness, coefficients, kinds, materials,
-            geometry.cos_theta, velocity, memory, dt, parameters.dry_thickness,
-            (parameters.dx, parameters.dy)[direction], region,
+        return _pass(
+            direction, False, state_out, coefficients, kinds, materials, geometry,
+            memory, parameters, dt, region,
         )  # fmt: skip
 
     def transverse_shear_pass(
@@ -42,11 +40,9 @@ class NumbaCPU:
     ):  # fmt: skip
         """Transverse shear (30) on the velocity component tangential to the
         faces of ``direction``; returns the unsettled chains."""
-        velocity = (state_out.y_velocity, state_out.x_velocity)[direction]
-        return internal_stress_pass(
-            direction, True, state_out.thickness, coefficients, kinds, materials,
-            geometry.cos_theta, velocity, memory, dt, parameters.dry_thickness,
-            (parameters.dx, parameters.dy)[direction], region,
+        return _pass(
+            direction, True, state_out, coefficients, kinds, materials, geometry,
+            memory, parameters, dt, region,
         )  # fmt: skip
 
     def internal_stresses(
@@ -67,3 +63,18 @@ class NumbaCPU:
                 memories[direction], parameters, dt, region,
             )  # fmt: skip
         return unsettled
+
+
+def _pass(
+    direction, shear, state, coefficients, kinds, materials, geometry, memory,
+    parameters, dt, region,
+):  # fmt: skip
+    """:func:`internal_stress_pass` on the normal velocity component of the
+    faces of ``direction``, or on the tangential one if ``shear``."""
+    velocities = (state.x_velocity, state.y_velocity)
+    velocity = velocities[1 - direction if shear else direction]
+    return internal_stress_pass(
+        direction, shear, state.thickness, coefficients, kinds, materials,
+        geometry.cos_theta, velocity, memory, dt, parameters.dry_thickness,
+        (parameters.dx, parameters.dy)[direction], region,
+    )  # fmt: skip

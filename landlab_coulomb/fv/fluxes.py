@@ -24,16 +24,16 @@ from ..raster.neighbours import CORE, OPEN, carries_flow, is_wet
 from .riemann import hll_flux, wall_momentum_flux
 
 
-# Helpers that write through ``faces`` are not inlined: numba loses writes made
+# Helpers take the arrays of a FaceFluxes one by one: numba loses writes made
 # through a tuple's arrays inside a parallel loop (docs/decisions/named-state.md).
-@njit(cache=True, error_model="numpy")
-def _clear(faces, r, c):
-    faces.mass[r, c] = 0.0
-    faces.momentum_low[r, c] = 0.0
-    faces.momentum_high[r, c] = 0.0
-    faces.tangential[r, c] = 0.0
-    for k in range(faces.scalars.shape[0]):
-        faces.scalars[k, r, c] = 0.0
+@njit(cache=True, inline="always", error_model="numpy")
+def _clear(face_mass, face_low, face_high, face_tangential, face_scalars, r, c):
+    face_mass[r, c] = 0.0
+    face_low[r, c] = 0.0
+    face_high[r, c] = 0.0
+    face_tangential[r, c] = 0.0
+    for k in range(face_scalars.shape[0]):
+        face_scalars[k, r, c] = 0.0
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -59,10 +59,11 @@ def held_at_rest(dry, other_dry, riemann, own, coulomb, gravity, thickness, spac
     return excess <= coulomb * gravity * thickness * spacing
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def _upwind_scalars(
-    faces, state, slopes, direction, half, mass, from_low, r, c, rr, cr
-):
+    face_tangential, face_scalars, state, slopes, direction, half, mass, from_low,
+    r, c, rr, cr,
+):  # fmt: skip
     """Tangential momentum and scalars carried by ``mass`` from its upwind side:
     ``(r, c)`` if ``from_low``, else ``(rr, cr)``."""
     if direction == 0:
@@ -70,19 +71,19 @@ def _upwind_scalars(
     else:
         tangential, tangential_slope = state.x_velocity, slopes.x_velocity
     if from_low:
-        faces.tangential[r, c] = mass * (
+        face_tangential[r, c] = mass * (
             tangential[r, c] + half * tangential_slope[direction, r, c]
         )
         for k in range(state.scalars.shape[0]):
-            faces.scalars[k, r, c] = mass * (
+            face_scalars[k, r, c] = mass * (
                 state.scalars[k, r, c] + half * slopes.scalars[direction, k, r, c]
             )
     else:
-        faces.tangential[r, c] = mass * (
+        face_tangential[r, c] = mass * (
             tangential[rr, cr] - half * tangential_slope[direction, rr, cr]
         )
         for k in range(state.scalars.shape[0]):
-            faces.scalars[k, r, c] = mass * (
+            face_scalars[k, r, c] = mass * (
                 state.scalars[k, rr, cr] - half * slopes.scalars[direction, k, rr, cr]
             )
 
@@ -100,7 +101,7 @@ def face_fluxes(
     thickness = state.thickness
     g0 = coefficients.normal_gravity
     coulomb = coefficients.friction_coefficient
-    face_mass, face_low, face_high = faces.mass, faces.momentum_low, faces.momentum_high
+    face_mass, face_low, face_high, face_tangential, face_scalars = faces
     dry_thickness = parameters.dry_thickness
     order = parameters.order
     r0, r1, c0, c1 = region
@@ -128,7 +129,9 @@ def face_fluxes(
             ):
                 # Nothing crosses a face between two empty cells (most of the
                 # margin around the wet region).
-                _clear(faces, r, c)
+                _clear(
+                    face_mass, face_low, face_high, face_tangential, face_scalars, r, c
+                )
                 continue
             static_l = u[r, c] == 0.0 and v[r, c] == 0.0
             static_r = u[rr, cr] == 0.0 and v[rr, cr] == 0.0
@@ -192,11 +195,12 @@ def face_fluxes(
                 face_low[r, c] = left
                 face_high[r, c] = right
                 _upwind_scalars(
-                    faces, state, slopes, dr, half, mass, mass >= 0.0, r, c, rr, cr
-                )
+                    face_tangential, face_scalars, state, slopes, dr, half, mass,
+                    mass >= 0.0, r, c, rr, cr,
+                )  # fmt: skip
                 continue
 
-            _clear(faces, r, c)
+            _clear(face_mass, face_low, face_high, face_tangential, face_scalars, r, c)
             if left_is_cell and k_left == CORE:
                 other = k_right
                 h_face, vn_out, g_cell = h_l, vn_l, g_l
@@ -210,17 +214,15 @@ def face_fluxes(
                 mass = h_face * vn_out
                 momentum = mass * vn_out + hydrostatic_pressure(g_cell, h_face)
                 if left_is_cell:
-                    face_mass[r, c] = mass
                     face_low[r, c] = momentum
-                    _upwind_scalars(
-                        faces, state, slopes, dr, half, mass, True, r, c, rr, cr
-                    )
                 else:
-                    face_mass[r, c] = -mass
+                    mass = -mass
                     face_high[r, c] = momentum
-                    _upwind_scalars(
-                        faces, state, slopes, dr, half, -mass, False, r, c, rr, cr
-                    )
+                face_mass[r, c] = mass
+                _upwind_scalars(
+                    face_tangential, face_scalars, state, slopes, dr, half, mass,
+                    left_is_cell, r, c, rr, cr,
+                )  # fmt: skip
             else:
                 # Closed wall (or an open face the flow does not leave through).
                 pressure = wall_momentum_flux(h_face, vn_out, g_cell)
@@ -243,7 +245,9 @@ def flux_divergence(faces_x, faces_y, limiter, r, c, dx, dy):
     div_qx = (
         faces_x.momentum_low[r, c] * se - faces_x.momentum_high[r, c - 1] * sw
     ) / dx + (faces_y.tangential[r, c] * sn - faces_y.tangential[r - 1, c] * ss) / dy
-    div_qy = (faces_x.tangential[r, c] * se - faces_x.tangential[r, c - 1] * sw) / dx + (
+    div_qy = (
+        faces_x.tangential[r, c] * se - faces_x.tangential[r, c - 1] * sw
+    ) / dx + (
         faces_y.momentum_low[r, c] * sn - faces_y.momentum_high[r - 1, c] * ss
     ) / dy
     return div_h, div_qx, div_qy

@@ -47,15 +47,14 @@ def _limited(values, r, c, rm, cm, rp, cp, use_m, use_p):
     return minmod(back, ahead)
 
 
-@njit(cache=True, error_model="numpy")
-def zero_slopes(slopes, direction, r, c):
+@njit(cache=True, inline="always", error_model="numpy")
+def zero_slopes(slope_h, slope_eta, slope_u, slope_v, slope_s, direction, r, c):
     """No slope of any quantity along ``direction`` in cell ``(r, c)``.
 
-    Not inlined: numba loses writes made through a tuple's arrays inside a
-    parallel loop, but not those made in a function it calls
+    The arrays of a :class:`~landlab_coulomb.state.Slopes` come one by one:
+    numba loses writes made through a tuple's arrays inside a parallel loop
     (``docs/decisions/named-state.md``).
     """
-    slope_h, slope_eta, slope_u, slope_v, slope_s = slopes
     slope_h[direction, r, c] = 0.0
     slope_eta[direction, r, c] = 0.0
     slope_u[direction, r, c] = 0.0
@@ -64,11 +63,13 @@ def zero_slopes(slopes, direction, r, c):
         slope_s[direction, k, r, c] = 0.0
 
 
-@njit(cache=True, error_model="numpy")
-def cell_slopes(state, bed, kinds, dry_thickness, direction, r, c, slopes):
+@njit(cache=True, inline="always", error_model="numpy")
+def cell_slopes(
+    state, bed, kinds, dry_thickness, direction, r, c,
+    slope_h, slope_eta, slope_u, slope_v, slope_s,
+):  # fmt: skip
     """Limited slopes of every reconstructed quantity of cell ``(r, c)`` along
-    ``direction`` (0: x, 1: y); not inlined, as :func:`zero_slopes`."""
-    slope_h, slope_eta, slope_u, slope_v, slope_s = slopes
+    ``direction`` (0: x, 1: y), into the arrays of :func:`zero_slopes`."""
     dr = direction
     dc = 1 - direction
     thickness = state.thickness
@@ -77,7 +78,7 @@ def cell_slopes(state, bed, kinds, dry_thickness, direction, r, c, slopes):
     use_m = flow_neighbour(kinds, rm, cm)
     use_p = flow_neighbour(kinds, rp, cp)
     if not is_wet(thickness[r, c], dry_thickness):
-        zero_slopes(slopes, direction, r, c)
+        zero_slopes(slope_h, slope_eta, slope_u, slope_v, slope_s, direction, r, c)
         return
     back = (
         -_free_surface_difference(r, c, rm, cm, thickness, bed, dry_thickness)
@@ -90,9 +91,7 @@ def cell_slopes(state, bed, kinds, dry_thickness, direction, r, c, slopes):
         else 0.0
     )
     slope_eta[direction, r, c] = minmod(back, ahead)
-    slope_h[direction, r, c] = _limited(
-        thickness, r, c, rm, cm, rp, cp, use_m, use_p
-    )
+    slope_h[direction, r, c] = _limited(thickness, r, c, rm, cm, rp, cp, use_m, use_p)
     # A dry neighbour's velocity and scalars are no data: using them as zeros
     # would create new extrema at the front.
     wet_m = use_m and is_wet(thickness[rm, cm], dry_thickness)

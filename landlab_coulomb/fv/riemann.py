@@ -98,8 +98,8 @@ def cfl_rate(thickness, u, v, lateral_stress_coefficient, g0, dx, dy):
 
     Examples
     --------
-    >>> cfl_rate(0.4, 1.0, 0.0, 1.0, 10.0, 1.0, 2.0)
-    4.5
+    >>> cfl_rate(0.4, 1.0, 0.0, 1.0, 10.0, 1.0, 2.0)  # a = 2 m/s
+    4.0
     """
     a = math.sqrt(lateral_stress_coefficient * g0 * thickness)
     return (abs(u) + a) / dx + (abs(v) + a) / dy

@@ -56,6 +56,7 @@ def prepare_stage(
     # Unpacked before the parallel loop: numba loses writes made through a
     # tuple's arrays inside prange (docs/decisions/named-state.md).
     g0_out, ratio_out, friction_out = coefficients
+    slope_h, slope_eta, slope_u, slope_v, slope_s = slopes
     r0, r1, c0, c1 = region
     rates = np.zeros(max(r1 - r0, 1))
     for r in prange(r0, r1):
@@ -63,13 +64,18 @@ def prepare_stage(
             kind = kinds[r, c]
             if kind == CLOSED or kind == OPEN:
                 for direction in range(2):
-                    zero_slopes(slopes, direction, r, c)
+                    zero_slopes(
+                        slope_h, slope_eta, slope_u, slope_v, slope_s, direction, r, c
+                    )
                 g0_out[r, c] = parameters.gravity
                 ratio_out[r, c] = 0.0
                 friction_out[r, c] = 0.0
                 continue
             for direction in range(2):
-                cell_slopes(state, bed, kinds, dry, direction, r, c, slopes)
+                cell_slopes(
+                    state, bed, kinds, dry, direction, r, c,
+                    slope_h, slope_eta, slope_u, slope_v, slope_s,
+                )  # fmt: skip
             h = thickness[r, c]
             tilt_x = free_surface_tilt(
                 h, geometry.slope_x[r, c], slopes.free_surface[0, r, c],
@@ -190,9 +196,7 @@ def explicit_update(
             # Pore pressure moves with the material (59) and drains (63).
             for k in range(ns):
                 content = h_in * state_in.scalars[k, r, c] - dt * (
-                    scalar_flux_divergence(
-                        faces_x, faces_y, limiter, k, r, c, dx, dy
-                    )
+                    scalar_flux_divergence(faces_x, faces_y, limiter, k, r, c, dx, dy)
                 )
                 content = add_scalar(sources, k, r, c, dt, content)
                 total = a0 * h_base * base.scalars[k, r, c] + a1 * content
@@ -242,6 +246,7 @@ def basal_update(
     number of cells left moving.
     """
     out_u, out_v = state_out.x_velocity, state_out.y_velocity
+    max_thickness, max_speed = maxima
     r0, r1, c0, c1 = region
     n = r1 - r0
     rate_row = np.zeros(n)
@@ -270,8 +275,8 @@ def basal_update(
                 rate_row[i] = max(rate_row[i], rate)
             if update_maxima:
                 record_maxima(
-                    maxima, r, c, h, u, v, geometry.slope_x[r, c],
-                    geometry.slope_y[r, c],
+                    max_thickness, max_speed, r, c, h, u, v,
+                    geometry.slope_x[r, c], geometry.slope_y[r, c],
                 )  # fmt: skip
             if u != 0.0 or v != 0.0:
                 moved_row[i] += 1

@@ -13,8 +13,9 @@ upper bound only if <= 0, strictly inside only if it is 0. It is solved exactly
 by a primal-dual active-set iteration (Hintermueller, Ito & Kunisch 2002) with
 one tridiagonal solve per iteration, from a warm start, with a projected
 Gauss-Seidel fallback that never raises the objective
-(``docs/decisions/bounded-projection.md``). :mod:`landlab_coulomb.physics.internal_stress`
-uses it for earth pressure and transverse shear.
+(``docs/decisions/bounded-line-projection.md``).
+:mod:`landlab_coulomb.physics.internal_stress` uses it for earth pressure and
+transverse shear.
 """
 
 import numpy as np

@@ -1,6 +1,7 @@
 """Basal viscous drag of (39), ``-3 v_f mu v / h``, integrated exponentially.
 
-The drag is linear and stiff as ``h -> 0`` (``docs/decisions/basal-drag.md``).
+The drag is linear and stiff as ``h -> 0``
+(``docs/decisions/exponential-basal-drag.md``).
 """
 
 import math
@@ -16,7 +17,7 @@ def drag_coefficient(fluid_volume_fraction, fluid_viscosity, density):
 
     Examples
     --------
-    >>> drag_coefficient(0.5, 0.02, 2000.0)
+    >>> round(drag_coefficient(0.5, 0.02, 2000.0), 12)
     1.5e-05
     """
     return 3.0 * fluid_volume_fraction * fluid_viscosity / density
@@ -48,7 +49,7 @@ def basal_drag_step(
     # Unpacked before the parallel loop: numba loses writes made through a
     # tuple's arrays inside prange (docs/decisions/named-state.md).
     thickness, u, v = state.thickness, state.x_velocity, state.y_velocity
-    max_thickness = maxima.thickness
+    max_thickness, max_speed = maxima
     r0, r1, c0, c1 = region
     for r in prange(r0, r1):
         for c in range(c0, c1):
@@ -78,6 +79,6 @@ def basal_drag_step(
             u[r, c] = u_new
             v[r, c] = v_new
             record_maxima(
-                maxima, r, c, h, u_new, v_new, geometry.slope_x[r, c],
-                geometry.slope_y[r, c],
+                max_thickness, max_speed, r, c, h, u_new, v_new,
+                geometry.slope_x[r, c], geometry.slope_y[r, c],
             )  # fmt: skip

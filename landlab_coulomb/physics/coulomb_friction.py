@@ -1,7 +1,7 @@
 """Basal Coulomb friction, (31a)/(31b): the first term of (39).
 
 Friction is a multivalued sign at rest, so it is applied as a projection after
-the explicit update (``docs/decisions/friction-projection.md``):
+the explicit update (``docs/decisions/coulomb-friction-projection.md``):
 
     |u| <- max(0, |u*| - dt * a)
 

@@ -8,7 +8,7 @@ unit face length and density) within
 
 the depth-integrated solid pressure; the pore fluid stays isotropic. Which value
 a face takes is decided by the bounded projection of :mod:`.internal_stress`
-(``docs/decisions/bounded-projection.md``). The coefficients themselves are
+(``docs/decisions/bounded-line-projection.md``). The coefficients themselves are
 :func:`landlab_coulomb.analytic.earth_pressure_coefficients`.
 """
 
@@ -51,7 +51,7 @@ def normal_force_bounds(pressure, k_active, k_passive):
     ``(k_act - 1) P`` is not a resistance but an extra pressure: it is applied
     explicitly, and only the rest, ``[0, (k_pass - k_act) P]``, is projected, so
     that the projected bounds always contain 0
-    (``docs/decisions/bounded-projection.md``).
+    (``docs/decisions/bounded-line-projection.md``).
 
     Examples
     --------

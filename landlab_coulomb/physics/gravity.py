@@ -12,7 +12,7 @@ of the hydrostatic reconstruction (Audusse et al. 2004): the pressure
 correction between its own and the reconstructed state
 (:func:`reconstruction_correction`), and the bed-slope force of the mass in the
 cell (:func:`bed_slope_force`). Each cell applies its own ``g_0``
-(``docs/decisions/hydrostatic-reconstruction.md``).
+(``docs/decisions/per-cell-gravity-in-fluxes.md``).
 """
 
 from numba import njit
@@ -35,7 +35,7 @@ def free_surface_tilt(
 @njit(cache=True, inline="always", error_model="numpy")
 def normal_gravity(gravity, tilt_x, tilt_y, denominator_floor):
     """``g_0 = g / (1 + grad(b) . grad(eta))``, the denominator floored at
-    ``denominator_floor`` (``docs/decisions/normal-gravity-floor.md``).
+    ``denominator_floor`` (``docs/decisions/g0-denominator-floor.md``).
 
     Examples
     --------

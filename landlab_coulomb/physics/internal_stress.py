@@ -21,7 +21,7 @@ kinetic energy.
 
 A closed neighbour is an immovable wall; a dry, open or looped neighbour ends
 the chain freely. Material at rest is projected like the rest
-(``docs/decisions/bounded-projection.md``).
+(``docs/decisions/bounded-line-projection.md``).
 """
 
 import numpy as np
@@ -36,6 +36,28 @@ from .transverse_shear import shear_force_bound
 STEP, STRAIN, SPARE, LOWER, UPPER, EXPLICIT, FORCE, ACTIVE = range(8)
 WORK = 8
 SCRATCH_ROWS = WORK + WORK_ROWS
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def chain_lines(direction, region):
+    """``(first_line, last_line, first, last)``: the grid lines of a region along
+    ``direction`` (rows if 0, columns if 1) and the positions along them."""
+    r0, r1, c0, c1 = region
+    if direction == 0:
+        return r0, r1, c0, c1
+    return c0, c1, r0, r1
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def chain_views(scratch, n):
+    """The rows of a chain's scratch space, ``n`` cells long (``n + 1`` faces):
+    ``(step, strain, lower, upper, explicit, force, active)``."""
+    nf = n + 1
+    return (
+        scratch[STEP, :n], scratch[STRAIN, :nf], scratch[LOWER, :nf],
+        scratch[UPPER, :nf], scratch[EXPLICIT, :nf], scratch[FORCE, :nf],
+        scratch[ACTIVE, :nf],
+    )  # fmt: skip
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -122,11 +144,7 @@ def assemble_chain(
     warm start of the chain ``start:stop`` in ``scratch``."""
     n = stop - start
     nf = n + 1
-    step = scratch[STEP, :n]
-    lower, upper = scratch[LOWER, :nf], scratch[UPPER, :nf]
-    explicit, force, active = scratch[EXPLICIT, :nf], scratch[FORCE, :nf], scratch[
-        ACTIVE, :nf
-    ]
+    step, strain, lower, upper, explicit, force, active = chain_views(scratch, n)
     for j in range(n):
         r, c = chain_cell(direction, line, start + j)
         step[j] = dt / (thickness[r, c] * spacing)
@@ -153,7 +171,7 @@ def assemble_chain(
     for j in range(n):
         r, c = chain_cell(direction, line, start + j)
         velocity[r, c] += step[j] * (explicit[j] - explicit[j + 1])
-    chain_strain(direction, line, start, n, velocity, scratch[STRAIN, :nf])
+    chain_strain(direction, line, start, n, velocity, strain)
     # The last forces on these faces start the iteration.
     for f in range(nf):
         low_r, low_c = chain_cell(direction, line, start - 1 + f)
@@ -170,15 +188,11 @@ def apply_chain_forces(direction, shear, line, start, stop, velocity, memory, sc
     """Apply the chain's forces in ``scratch`` to ``velocity`` and keep them, with
     their active set, in ``memory`` for the next projection."""
     n = stop - start
-    nf = n + 1
-    step = scratch[STEP, :n]
-    explicit, force, active = scratch[EXPLICIT, :nf], scratch[FORCE, :nf], scratch[
-        ACTIVE, :nf
-    ]
+    step, _, _, _, explicit, force, active = chain_views(scratch, n)
     for j in range(n):
         r, c = chain_cell(direction, line, start + j)
         velocity[r, c] += step[j] * (force[j] - force[j + 1])
-    for f in range(nf):
+    for f in range(n + 1):
         r, c = chain_cell(direction, line, start - 1 + f)
         if shear:
             memory.shear_force[r, c] = force[f]
@@ -198,13 +212,10 @@ def _project_chain(
         direction, shear, line, start, stop, thickness, coefficients, kinds,
         materials, cos_theta, velocity, memory, dt, spacing, scratch,
     )  # fmt: skip
-    n = stop - start
-    nf = n + 1
+    step, strain, lower, upper, _, force, active = chain_views(scratch, stop - start)
     iterations = bounded_chain_forces(
-        scratch[STEP, :n], scratch[STRAIN, :nf], scratch[LOWER, :nf],
-        scratch[UPPER, :nf], scratch[FORCE, :nf], scratch[ACTIVE, :nf],
-        scratch[WORK:],
-    )  # fmt: skip
+        step, strain, lower, upper, force, active, scratch[WORK:]
+    )
     apply_chain_forces(direction, shear, line, start, stop, velocity, memory, scratch)
     return 1 if iterations < 0 else 0
 
@@ -229,13 +240,9 @@ def internal_stress_pass(
 
     Returns the number of chains whose active-set iteration did not settle.
     """
-    r0, r1, c0, c1 = region
-    if direction == 0:
-        lines, first, last = (r0, r1), c0, c1
-    else:
-        lines, first, last = (c0, c1), r0, r1
-    unsettled = np.zeros(lines[1] - lines[0], dtype=np.int64)
-    for line in prange(lines[0], lines[1]):
+    first_line, last_line, first, last = chain_lines(direction, region)
+    unsettled = np.zeros(last_line - first_line, dtype=np.int64)
+    for line in prange(first_line, last_line):
         scratch = np.empty((SCRATCH_ROWS, last - first + 2))
         position = first
         while position < last:
@@ -243,7 +250,7 @@ def internal_stress_pass(
                 kinds, thickness, dry_thickness, direction, line, position, last
             )
             if start < position:
-                unsettled[line - lines[0]] += _project_chain(
+                unsettled[line - first_line] += _project_chain(
                     direction, shear, line, start, position, thickness,
                     coefficients, kinds, materials, cos_theta, velocity, memory,
                     dt, spacing, scratch,

@@ -24,15 +24,16 @@ def along_bed_speed(u, v, slope_x, slope_y):
     return math.sqrt(u * u + v * v + vertical * vertical)
 
 
-@njit(cache=True, error_model="numpy")
-def record_maxima(maxima, r, c, thickness, u, v, slope_x, slope_y):
+@njit(cache=True, inline="always", error_model="numpy")
+def record_maxima(max_thickness, max_speed, r, c, thickness, u, v, slope_x, slope_y):
     """Raise the running maxima of thickness and along-bed speed at ``(r, c)``.
 
-    Not inlined, so that its writes through ``maxima`` hold inside a parallel
-    loop (``docs/decisions/named-state.md``).
+    The two arrays of a :class:`~landlab_coulomb.state.RunningMaxima` come one by
+    one: numba loses writes made through a tuple's arrays inside a parallel loop
+    (``docs/decisions/named-state.md``).
     """
-    if thickness > maxima.thickness[r, c]:
-        maxima.thickness[r, c] = thickness
+    if thickness > max_thickness[r, c]:
+        max_thickness[r, c] = thickness
     speed = along_bed_speed(u, v, slope_x, slope_y)
-    if speed > maxima.speed[r, c]:
-        maxima.speed[r, c] = speed
+    if speed > max_speed[r, c]:
+        max_speed[r, c] = speed

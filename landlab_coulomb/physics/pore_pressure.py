@@ -3,7 +3,8 @@
 The ratio ``lambda = p_bed / sigma_0`` (:func:`pore_pressure_ratio`) is defined
 here and nowhere else. (59) moves ``p_bed`` with the material: the stage carries
 ``H p_bed`` as a conserved scalar and :func:`clipped_pore_pressure` keeps it
-between atmospheric pressure and liquefaction (``docs/decisions/pore-pressure-state.md``).
+between atmospheric pressure and liquefaction
+(``docs/decisions/pore-pressure-transport.md``).
 
 Bed-normal drainage, (63), is applied cell by cell.
 
@@ -156,7 +157,7 @@ def aged(age, diffusivity, dt, bed_normal_thickness):
 
     Examples
     --------
-    >>> aged(0.25, 1e-3, 10.0, 0.2)
+    >>> round(aged(0.25, 1e-3, 10.0, 0.2), 12)
     0.5
     """
     return age + diffusivity * dt / (bed_normal_thickness * bed_normal_thickness)

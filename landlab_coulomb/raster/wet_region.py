@@ -2,7 +2,7 @@
 
 A region is ``(r0, r1, c0, c1)``: rows ``r0:r1`` and columns ``c0:c1``; an empty
 one has ``r1 <= r0``. Cost follows the flow because every kernel works on the
-region only (``docs/decisions/wet-region.md``).
+region only (``docs/decisions/wet-region-box.md``).
 """
 
 import numpy as np
