@@ -61,30 +61,26 @@ def held_at_rest(dry, other_dry, riemann, own, coulomb, gravity, thickness, spac
 
 @njit(cache=True, inline="always", error_model="numpy")
 def _upwind_scalars(
-    face_tangential, face_scalars, state, slopes, direction, half, mass, from_low,
-    r, c, rr, cr,
+    face_tangential, face_scalars, tangential, tangential_slope, scalars,
+    scalar_slopes, direction, half, mass, from_low, r, c, rr, cr,
 ):  # fmt: skip
     """Tangential momentum and scalars carried by ``mass`` from its upwind side:
     ``(r, c)`` if ``from_low``, else ``(rr, cr)``."""
-    if direction == 0:
-        tangential, tangential_slope = state.y_velocity, slopes.y_velocity
-    else:
-        tangential, tangential_slope = state.x_velocity, slopes.x_velocity
     if from_low:
         face_tangential[r, c] = mass * (
             tangential[r, c] + half * tangential_slope[direction, r, c]
         )
-        for k in range(state.scalars.shape[0]):
+        for k in range(scalars.shape[0]):
             face_scalars[k, r, c] = mass * (
-                state.scalars[k, r, c] + half * slopes.scalars[direction, k, r, c]
+                scalars[k, r, c] + half * scalar_slopes[direction, k, r, c]
             )
     else:
         face_tangential[r, c] = mass * (
             tangential[rr, cr] - half * tangential_slope[direction, rr, cr]
         )
-        for k in range(state.scalars.shape[0]):
+        for k in range(scalars.shape[0]):
             face_scalars[k, r, c] = mass * (
-                state.scalars[k, rr, cr] - half * slopes.scalars[direction, k, rr, cr]
+                scalars[k, rr, cr] - half * scalar_slopes[direction, k, rr, cr]
             )
 
 
@@ -98,9 +94,11 @@ def face_fluxes(
     ``spacing`` is the cell size normal to the faces, used to turn a cell's
     Coulomb capacity into a flux for the static-face rule.
     """
-    thickness = state.thickness
-    g0 = coefficients.normal_gravity
-    coulomb = coefficients.friction_coefficient
+    # Arrays out of their containers before the loop
+    # (docs/decisions/named-state.md).
+    thickness, u, v, scalars = state
+    slope_h, slope_eta, slope_u, slope_v, slope_s = slopes
+    g0, _, coulomb = coefficients
     face_mass, face_low, face_high, face_tangential, face_scalars = faces
     dry_thickness = parameters.dry_thickness
     order = parameters.order
@@ -110,10 +108,9 @@ def face_fluxes(
     half = 0.5 if order == 2 else 0.0
     nrows, ncols = thickness.shape
     if direction == 0:
-        normal, normal_slope = state.x_velocity, slopes.x_velocity
+        normal, normal_slope, tangential, tangential_slope = u, slope_u, v, slope_v
     else:
-        normal, normal_slope = state.y_velocity, slopes.y_velocity
-    u, v = state.x_velocity, state.y_velocity
+        normal, normal_slope, tangential, tangential_slope = v, slope_v, u, slope_u
     for r in prange(r0, r1):
         for c in range(c0, c1):
             rr = r + dr
@@ -136,12 +133,10 @@ def face_fluxes(
             static_l = u[r, c] == 0.0 and v[r, c] == 0.0
             static_r = u[rr, cr] == 0.0 and v[rr, cr] == 0.0
             # Reconstructed face states: left cell's high side, right cell's low side.
-            h_l = thickness[r, c] + half * slopes.thickness[dr, r, c]
-            h_r = thickness[rr, cr] - half * slopes.thickness[dr, rr, cr]
-            eta_l = bed[r, c] + thickness[r, c] + half * slopes.free_surface[dr, r, c]
-            eta_r = (
-                bed[rr, cr] + thickness[rr, cr] - half * slopes.free_surface[dr, rr, cr]
-            )
+            h_l = thickness[r, c] + half * slope_h[dr, r, c]
+            h_r = thickness[rr, cr] - half * slope_h[dr, rr, cr]
+            eta_l = bed[r, c] + thickness[r, c] + half * slope_eta[dr, r, c]
+            eta_r = bed[rr, cr] + thickness[rr, cr] - half * slope_eta[dr, rr, cr]
             vn_l = 0.0 if static_l else normal[r, c] + half * normal_slope[dr, r, c]
             vn_r = 0.0 if static_r else normal[rr, cr] - half * normal_slope[dr, rr, cr]
             g_l = g0[r, c]
@@ -195,8 +190,8 @@ def face_fluxes(
                 face_low[r, c] = left
                 face_high[r, c] = right
                 _upwind_scalars(
-                    face_tangential, face_scalars, state, slopes, dr, half, mass,
-                    mass >= 0.0, r, c, rr, cr,
+                    face_tangential, face_scalars, tangential, tangential_slope,
+                    scalars, slope_s, dr, half, mass, mass >= 0.0, r, c, rr, cr,
                 )  # fmt: skip
                 continue
 
@@ -220,8 +215,8 @@ def face_fluxes(
                     face_high[r, c] = momentum
                 face_mass[r, c] = mass
                 _upwind_scalars(
-                    face_tangential, face_scalars, state, slopes, dr, half, mass,
-                    left_is_cell, r, c, rr, cr,
+                    face_tangential, face_scalars, tangential, tangential_slope,
+                    scalars, slope_s, dr, half, mass, left_is_cell, r, c, rr, cr,
                 )  # fmt: skip
             else:
                 # Closed wall (or an open face the flow does not leave through).

@@ -65,14 +65,14 @@ def zero_slopes(slope_h, slope_eta, slope_u, slope_v, slope_s, direction, r, c):
 
 @njit(cache=True, inline="always", error_model="numpy")
 def cell_slopes(
-    state, bed, kinds, dry_thickness, direction, r, c,
+    thickness, u, v, scalars, bed, kinds, dry_thickness, direction, r, c,
     slope_h, slope_eta, slope_u, slope_v, slope_s,
 ):  # fmt: skip
     """Limited slopes of every reconstructed quantity of cell ``(r, c)`` along
-    ``direction`` (0: x, 1: y), into the arrays of :func:`zero_slopes`."""
+    ``direction`` (0: x, 1: y), from the arrays of a
+    :class:`~landlab_coulomb.state.FlowState` into those of :func:`zero_slopes`."""
     dr = direction
     dc = 1 - direction
-    thickness = state.thickness
     rm, cm = r - dr, c - dc
     rp, cp = r + dr, c + dc
     use_m = flow_neighbour(kinds, rm, cm)
@@ -96,13 +96,9 @@ def cell_slopes(
     # would create new extrema at the front.
     wet_m = use_m and is_wet(thickness[rm, cm], dry_thickness)
     wet_p = use_p and is_wet(thickness[rp, cp], dry_thickness)
-    slope_u[direction, r, c] = _limited(
-        state.x_velocity, r, c, rm, cm, rp, cp, wet_m, wet_p
-    )
-    slope_v[direction, r, c] = _limited(
-        state.y_velocity, r, c, rm, cm, rp, cp, wet_m, wet_p
-    )
-    for k in range(state.scalars.shape[0]):
+    slope_u[direction, r, c] = _limited(u, r, c, rm, cm, rp, cp, wet_m, wet_p)
+    slope_v[direction, r, c] = _limited(v, r, c, rm, cm, rp, cp, wet_m, wet_p)
+    for k in range(scalars.shape[0]):
         slope_s[direction, k, r, c] = _limited(
-            state.scalars[k], r, c, rm, cm, rp, cp, wet_m, wet_p
+            scalars[k], r, c, rm, cm, rp, cp, wet_m, wet_p
         )

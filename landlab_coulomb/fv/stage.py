@@ -51,12 +51,21 @@ def prepare_stage(
     lateral stress coefficient a cell can reach
     (``docs/decisions/wave-speed-with-k-pass.md``).
     """
-    thickness = state.thickness
-    dry = parameters.dry_thickness
-    # Unpacked before the parallel loop: numba loses writes made through a
-    # tuple's arrays inside prange (docs/decisions/named-state.md).
+    # Arrays and scalars out of their containers before the parallel loop:
+    # numba loses writes made through a tuple's arrays inside prange, and
+    # reloads what is read through one (docs/decisions/named-state.md).
+    thickness, u, v, scalars = state
     g0_out, ratio_out, friction_out = coefficients
     slope_h, slope_eta, slope_u, slope_v, slope_s = slopes
+    bed_dx, bed_dy = geometry.slope_x, geometry.slope_y
+    tan_bed_friction, k_passive = materials.tan_bed_friction, materials.k_passive
+    dry, gravity, floor = (
+        parameters.dry_thickness, parameters.gravity, parameters.denominator_floor
+    )  # fmt: skip
+    dx, dy = parameters.dx, parameters.dy
+    pressure_mode, density, first_term = (
+        parameters.pressure_mode, parameters.density, parameters.first_term
+    )  # fmt: skip
     r0, r1, c0, c1 = region
     rates = np.zeros(max(r1 - r0, 1))
     for r in prange(r0, r1):
@@ -67,44 +76,30 @@ def prepare_stage(
                     zero_slopes(
                         slope_h, slope_eta, slope_u, slope_v, slope_s, direction, r, c
                     )
-                g0_out[r, c] = parameters.gravity
+                g0_out[r, c] = gravity
                 ratio_out[r, c] = 0.0
                 friction_out[r, c] = 0.0
                 continue
             for direction in range(2):
                 cell_slopes(
-                    state, bed, kinds, dry, direction, r, c,
+                    thickness, u, v, scalars, bed, kinds, dry, direction, r, c,
                     slope_h, slope_eta, slope_u, slope_v, slope_s,
                 )  # fmt: skip
             h = thickness[r, c]
-            tilt_x = free_surface_tilt(
-                h, geometry.slope_x[r, c], slopes.free_surface[0, r, c],
-                parameters.dx, dry,
-            )  # fmt: skip
-            tilt_y = free_surface_tilt(
-                h, geometry.slope_y[r, c], slopes.free_surface[1, r, c],
-                parameters.dy, dry,
-            )  # fmt: skip
-            g0 = normal_gravity(
-                parameters.gravity, tilt_x, tilt_y, parameters.denominator_floor
-            )
+            tilt_x = free_surface_tilt(h, bed_dx[r, c], slope_eta[0, r, c], dx, dry)
+            tilt_y = free_surface_tilt(h, bed_dy[r, c], slope_eta[1, r, c], dy, dry)
+            g0 = normal_gravity(gravity, tilt_x, tilt_y, floor)
             g0_out[r, c] = g0
             lam = pore_pressure_ratio(
-                state.scalars, r, c, thickness, g0, parameters.pressure_mode,
-                parameters.density, parameters.first_term,
-            )  # fmt: skip
+                scalars, r, c, thickness, g0, pressure_mode, density, first_term
+            )
             ratio_out[r, c] = lam
             friction_out[r, c] = effective_friction_coefficient(
-                lam, materials.tan_bed_friction[r, c]
+                lam, tan_bed_friction[r, c]
             )
             if kind == CORE and h > 0.0:
-                k_eff = mixture_lateral_stress_coefficient(
-                    materials.k_passive[r, c], lam
-                )
-                rate = cfl_rate(
-                    h, state.x_velocity[r, c], state.y_velocity[r, c], k_eff, g0,
-                    parameters.dx, parameters.dy,
-                )  # fmt: skip
+                k_eff = mixture_lateral_stress_coefficient(k_passive[r, c], lam)
+                rate = cfl_rate(h, u[r, c], v[r, c], k_eff, g0, dx, dy)
                 rates[r - r0] = max(rates[r - r0], rate)
     return rates.max()
 

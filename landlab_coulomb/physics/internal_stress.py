@@ -101,40 +101,6 @@ def chain_strain(direction, line, start, n, velocity, strain):
         strain[f] = high - low
 
 
-@njit(cache=True, inline="always", error_model="numpy")
-def _face_properties(
-    direction, line, start, f, n, thickness, coefficients, kinds, materials, cos_theta
-):
-    """``(wall_or_inside, P, k_act, k_pass, sin(phi_int), cos(theta))`` of face f;
-    the chain's end faces count only against a closed node (a wall)."""
-    ratio = coefficients.pore_pressure_ratio
-    g0 = coefficients.normal_gravity
-    ra, ca = chain_cell(direction, line, start - 1 + f)
-    rb, cb = chain_cell(direction, line, start + f)
-    if f == 0 or f == n:
-        rw, cw = (ra, ca) if f == 0 else (rb, cb)
-        rc, cc = (rb, cb) if f == 0 else (ra, ca)
-        if kinds[rw, cw] != CLOSED:
-            return False, 0.0, 0.0, 0.0, 0.0, 0.0
-        pressure = solid_pressure(thickness[rc, cc], ratio[rc, cc], g0[rc, cc])
-        return (
-            True, pressure, materials.k_active[rc, cc], materials.k_passive[rc, cc],
-            materials.sin_internal_friction[rc, cc], cos_theta[rc, cc],
-        )  # fmt: skip
-    pressure = face_solid_pressure(
-        solid_pressure(thickness[ra, ca], ratio[ra, ca], g0[ra, ca]),
-        solid_pressure(thickness[rb, cb], ratio[rb, cb], g0[rb, cb]),
-    )
-    k_act = 0.5 * (materials.k_active[ra, ca] + materials.k_active[rb, cb])
-    k_pass = 0.5 * (materials.k_passive[ra, ca] + materials.k_passive[rb, cb])
-    sin_phi = 0.5 * (
-        materials.sin_internal_friction[ra, ca]
-        + materials.sin_internal_friction[rb, cb]
-    )
-    cos_bed = 0.5 * (cos_theta[ra, ca] + cos_theta[rb, cb])
-    return True, pressure, k_act, k_pass, sin_phi, cos_bed
-
-
 @njit(cache=True, error_model="numpy")
 def assemble_chain(
     direction, shear, line, start, stop, thickness, coefficients, kinds, materials,
@@ -142,6 +108,12 @@ def assemble_chain(
 ):  # fmt: skip
     """Steps, bounds, the explicit part (applied to ``velocity``), strains and the
     warm start of the chain ``start:stop`` in ``scratch``."""
+    # docs/decisions/named-state.md: arrays out of their containers once.
+    g0, ratio = coefficients.normal_gravity, coefficients.pore_pressure_ratio
+    k_active, k_passive, sin_phi_int = (
+        materials.k_active, materials.k_passive, materials.sin_internal_friction
+    )  # fmt: skip
+    normal_force, shear_force, normal_active, shear_active = memory
     n = stop - start
     nf = n + 1
     step, strain, lower, upper, explicit, force, active = chain_views(scratch, n)
@@ -151,17 +123,31 @@ def assemble_chain(
     # Face f lies between chain cells f - 1 and f and is stored at the first.
     for f in range(nf):
         lower[f] = upper[f] = explicit[f] = 0.0
-        face, pressure, k_act, k_pass, sin_phi, cos_bed = _face_properties(
-            direction, line, start, f, n, thickness, coefficients, kinds,
-            materials, cos_theta,
-        )  # fmt: skip
-        if not face:
-            continue
-        if shear:
-            low_r, low_c = chain_cell(direction, line, start - 1 + f)
-            tau = shear_force_bound(
-                sin_phi, cos_bed, pressure, memory.normal_force[low_r, low_c]
+        # Each face's P, k_act, k_pass, sin(phi_int), cos(theta): the mean of its
+        # two cells (P harmonic); a chain's end face only against a wall, with
+        # the inside cell's values.
+        ra, ca = chain_cell(direction, line, start - 1 + f)
+        rb, cb = chain_cell(direction, line, start + f)
+        if f == 0 or f == n:
+            rw, cw = (ra, ca) if f == 0 else (rb, cb)
+            rc, cc = (rb, cb) if f == 0 else (ra, ca)
+            if kinds[rw, cw] != CLOSED:
+                continue
+            pressure = solid_pressure(thickness[rc, cc], ratio[rc, cc], g0[rc, cc])
+            k_act, k_pass = k_active[rc, cc], k_passive[rc, cc]
+            sin_phi = sin_phi_int[rc, cc]
+            cos_bed = cos_theta[rc, cc]
+        else:
+            pressure = face_solid_pressure(
+                solid_pressure(thickness[ra, ca], ratio[ra, ca], g0[ra, ca]),
+                solid_pressure(thickness[rb, cb], ratio[rb, cb], g0[rb, cb]),
             )
+            k_act = 0.5 * (k_active[ra, ca] + k_active[rb, cb])
+            k_pass = 0.5 * (k_passive[ra, ca] + k_passive[rb, cb])
+            sin_phi = 0.5 * (sin_phi_int[ra, ca] + sin_phi_int[rb, cb])
+            cos_bed = 0.5 * (cos_theta[ra, ca] + cos_theta[rb, cb])
+        if shear:
+            tau = shear_force_bound(sin_phi, cos_bed, pressure, normal_force[ra, ca])
             lower[f] = -tau
             upper[f] = tau
         else:
@@ -176,17 +162,18 @@ def assemble_chain(
     for f in range(nf):
         low_r, low_c = chain_cell(direction, line, start - 1 + f)
         if shear:
-            force[f] = memory.shear_force[low_r, low_c]
-            active[f] = memory.shear_active[low_r, low_c]
+            force[f] = shear_force[low_r, low_c]
+            active[f] = shear_active[low_r, low_c]
         else:
-            force[f] = memory.normal_force[low_r, low_c] - explicit[f]
-            active[f] = memory.normal_active[low_r, low_c]
+            force[f] = normal_force[low_r, low_c] - explicit[f]
+            active[f] = normal_active[low_r, low_c]
 
 
 @njit(cache=True, error_model="numpy")
 def apply_chain_forces(direction, shear, line, start, stop, velocity, memory, scratch):
     """Apply the chain's forces in ``scratch`` to ``velocity`` and keep them, with
     their active set, in ``memory`` for the next projection."""
+    normal_force, shear_force, normal_active, shear_active = memory
     n = stop - start
     step, _, _, _, explicit, force, active = chain_views(scratch, n)
     for j in range(n):
@@ -195,11 +182,11 @@ def apply_chain_forces(direction, shear, line, start, stop, velocity, memory, sc
     for f in range(n + 1):
         r, c = chain_cell(direction, line, start - 1 + f)
         if shear:
-            memory.shear_force[r, c] = force[f]
-            memory.shear_active[r, c] = active[f]
+            shear_force[r, c] = force[f]
+            shear_active[r, c] = active[f]
         else:
-            memory.normal_force[r, c] = explicit[f] + force[f]
-            memory.normal_active[r, c] = active[f]
+            normal_force[r, c] = explicit[f] + force[f]
+            normal_active[r, c] = active[f]
 
 
 @njit(cache=True, error_model="numpy")
