@@ -198,16 +198,29 @@ def face_fluxes(
             _clear(face_mass, face_low, face_high, face_tangential, face_scalars, r, c)
             if left_is_cell and k_left == CORE:
                 other = k_right
-                h_face, vn_out, g_cell = h_l, vn_l, g_l
+                h_face, vn_out, g_cell, eta_face = h_l, vn_l, g_l, eta_l
+                rc_, cc_ = r, c
             elif right_is_cell and k_right == CORE:
                 other = k_left
-                h_face, vn_out, g_cell = h_r, -vn_r, g_r
+                h_face, vn_out, g_cell, eta_face = h_r, -vn_r, g_r, eta_r
+                rc_, cc_ = rr, cr
             else:
                 continue
+            mass = 0.0
             if other == OPEN and vn_out > 0.0:
-                # Open boundary: transmissive outflow, never inflow.
-                mass = h_face * vn_out
-                momentum = mass * vn_out + hydrostatic_pressure(g_cell, h_face)
+                # The outflow ghost continues the cell's reconstruction (its
+                # free-surface slope, which takes the bed's beyond the edge, and
+                # its thickness and velocity); the face is the interior one
+                # between the cell and its ghost (docs/decisions/open-edges.md).
+                slope = slope_eta[dr, rc_, cc_]
+                outward = 1.0 if left_is_cell else -1.0
+                eta_ghost = eta_face + outward * (1.0 - 2.0 * half) * slope
+                b_star = max(eta_face - h_face, eta_ghost - h_face)
+                hs_cell = max(0.0, eta_face - b_star)
+                hs_ghost = max(0.0, eta_ghost - b_star)
+                mass, momentum = hll_flux(hs_cell, vn_out, hs_ghost, vn_out, g_cell)
+                momentum += reconstruction_correction(g_cell, h_face, g_cell, hs_cell)
+            if mass > 0.0:
                 if left_is_cell:
                     face_low[r, c] = momentum
                 else:

@@ -10,7 +10,7 @@ flat inside (``docs/decisions/dry-cell-flat-inside.md``).
 
 from numba import njit
 
-from ..raster.neighbours import flow_neighbour, is_wet
+from ..raster.neighbours import OPEN, flow_neighbour, has_bed, is_wet
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -37,6 +37,29 @@ def _free_surface_difference(r, c, rn, cn, thickness, bed, dry_thickness):
     ):
         return (bed[rn, cn] + thickness[rn, cn]) - (bed[r, c] + thickness[r, c])
     return bed[rn, cn] - bed[r, c]
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def outflow_bed_step(bed, kinds, r, c, r_open, c_open, r_inner, c_inner):
+    """``b_ghost - b`` of cell ``(r, c)``'s outflow ghost beyond an open
+    neighbour ``(r_open, c_open)``: the bed continues the slope from the inner
+    neighbour ``(r_inner, c_inner)`` (flat if it has no bed), and the flow
+    continues unchanged (``docs/decisions/open-edges.md``). 0 if the neighbour is
+    not open.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> kinds = np.array([[1, 0, 0]], dtype=np.int8)  # OPEN, CORE, CORE
+    >>> bed = np.array([[9.0, 5.0, 6.0]])
+    >>> float(outflow_bed_step(bed, kinds, 0, 1, 0, 0, 0, 2))
+    -1.0
+    """
+    if not (has_bed(kinds, r_open, c_open) and kinds[r_open, c_open] == OPEN):
+        return 0.0
+    if not has_bed(kinds, r_inner, c_inner):
+        return 0.0
+    return bed[r, c] - bed[r_inner, c_inner]
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -83,12 +106,12 @@ def cell_slopes(
     back = (
         -_free_surface_difference(r, c, rm, cm, thickness, bed, dry_thickness)
         if use_m
-        else 0.0
+        else -outflow_bed_step(bed, kinds, r, c, rm, cm, rp, cp)
     )
     ahead = (
         _free_surface_difference(r, c, rp, cp, thickness, bed, dry_thickness)
         if use_p
-        else 0.0
+        else outflow_bed_step(bed, kinds, r, c, rp, cp, rm, cm)
     )
     slope_eta[direction, r, c] = minmod(back, ahead)
     slope_h[direction, r, c] = _limited(thickness, r, c, rm, cm, rp, cp, use_m, use_p)
