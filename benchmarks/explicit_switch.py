@@ -32,7 +32,7 @@ from landlab_coulomb.physics.internal_stress import (
 
 @njit(cache=True, parallel=True, error_model="numpy")
 def explicit_switch_pass(
-    direction, thickness, coefficients, kinds, materials, cos_theta, velocity,
+    direction, thickness, coefficients, kinds, materials, geometry, velocity,
     start_velocity, memory, dt, dry_thickness, spacing, region,
 ):  # fmt: skip
     """Earth pressure along the chains of one direction, each face at the bound
@@ -49,7 +49,8 @@ def explicit_switch_pass(
                 continue
             assemble_chain(
                 direction, False, line, start, position, thickness, coefficients,
-                kinds, materials, cos_theta, velocity, memory, dt, spacing, scratch,
+                kinds, materials, geometry, velocity, memory, dt, spacing, scratch,
+                False,
             )  # fmt: skip
             n = position - start
             initial = scratch[SPARE, : n + 1]
@@ -77,7 +78,7 @@ class ExplicitSwitch(NumbaCPU):
         start = (state_in.x_velocity, state_in.y_velocity)[direction]
         explicit_switch_pass(
             direction, state_out.thickness, coefficients, kinds, materials,
-            geometry.cos_theta, velocity, start, memory, dt,
+            geometry, velocity, start, memory, dt,
             parameters.dry_thickness, (parameters.dx, parameters.dy)[direction],
             region,
         )  # fmt: skip

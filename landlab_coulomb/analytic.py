@@ -128,7 +128,11 @@ def earth_pressure_coefficients(internal_friction_angle, bed_friction_angle):
     Returns
     -------
     k_act, k_pass : numpy scalar or ndarray
-        Dimensionless coefficients; ``k_act <= 1 <= k_pass``.
+        Dimensionless coefficients; ``k_act <= k_pass`` and ``k_pass >= 1``.
+        ``k_act <= 1`` holds only where ``phi_bed`` is well below ``phi_int``:
+        near ``phi_bed = phi_int`` both approach (25), which exceeds 1 (for
+        example ``phi_int = 33``, ``phi_bed = 31`` deg gives ``k_act = 1.256``;
+        ``docs/decisions/k-act-above-one.md``).
 
     Raises
     ------

@@ -16,6 +16,7 @@ from .parameters import (
     DENOMINATOR_FLOOR,
     Parameters,
     check_choice,
+    checked_flag,
     checked_number,
     lateral_stress_materials,
     tangent_of_angle,
@@ -24,11 +25,18 @@ from .parameters import (
 from .physics.basal_drag import drag_coefficient
 from .physics.basal_rheology import COULOMB
 from .physics.gravity import static_normal_stress
+from .physics.kinematics import along_bed_speed
 from .physics.lateral_viscosity import kinematic_viscosity
+from .physics.pore_pressure import drained_fraction
 from .raster.neighbours import CLOSED, CORE, node_kinds
 from .stepper import SSPRK2Stepper
 
 _EARTH_PRESSURE = ("coulomb", "hydrostatic")
+_AGE_FIELD = "mass_flow__pore_pressure_drainage_age"
+
+#: The largest speed accepted in the velocity fields (m/s).
+MAX_SPEED = 1000.0
+_CLOSED_BOUNDARIES = ("free_slip", "rough")
 _DIFFUSION_METHODS = ("series", "first_term")
 _TRANSPORT_MODES = ("pressure", "ratio")
 
@@ -55,20 +63,34 @@ class CoulombMixtureFlow(Component):
     (fixed-value or fixed-gradient) nodes let mass out but not in, and looped nodes
     are periodic. Thickness on boundary nodes is ignored.
 
+    Fields are checked and re-read at every call, so a model may change them
+    between calls (erosion, a new release, a replaced field); a bad value raises
+    a ``ValueError`` naming the field, before anything changes. Pore pressure
+    between calls follows three rules: a pressure the user writes is read as
+    given (with ``mass_flow__pore_pressure_drainage_age``, as drained that far);
+    a pressure of 0 under mass that has not drained means "not given", and
+    ``pore_pressure_ratio`` applies (so a release after :meth:`deposit` gets it
+    again); mass added without a pressure takes ``pore_pressure_ratio`` and
+    mixes with what was there. Only the cells that changed get a new state. A
+    deposit at rest stays at rest until a field changes: further time costs one
+    step of drainage. A call's last sub-step ends exactly at the call's end, so
+    one 20 s call and two 10 s calls take different sub-steps (and differ by
+    the scheme's error, not by round-off).
+
     Parameters
     ----------
     grid : RasterModelGrid
         The grid. Fields ``topographic__elevation`` and ``mass_flow__thickness``
         must exist at nodes.
     bed_friction_angle : float or array of float, optional
-        Basal friction angle ``phi_bed`` (degrees, in [0, 90)); a node array may
+        Basal friction angle ``phi_bed`` (degrees, in [0, 70]); a node array may
         vary in space.
     internal_friction_angle : float or array of float, optional
-        Internal friction angle ``phi_int`` (degrees, in [0, 90)).
+        Internal friction angle ``phi_int`` (degrees, in [0, 70]).
     mixture_density : float, optional
         Mixture density ``rho`` (kg/m3, > 0).
     fluid_viscosity : float, optional
-        Pore-fluid viscosity ``mu`` (Pa s, >= 0).
+        Pore-fluid viscosity ``mu`` (Pa s, in [0, 1e4]).
     fluid_volume_fraction : float, optional
         Fluid volume fraction ``v_f`` (in [0, 1]).
     hydraulic_diffusivity : float, optional
@@ -85,9 +107,17 @@ class CoulombMixtureFlow(Component):
         between holds it where it does not deform; neighbouring columns exchange
         the transverse Coulomb shear
         (30), ``tau <= k (1 - lambda) sin(phi_int) rho g_z h^2 / 2``; closed
-        boundaries are rough walls for it. ``"hydrostatic"``: ``k = 1`` and no
+        boundaries carry it only if ``closed_boundaries="rough"``.
+        ``"hydrostatic"``: ``k = 1`` and no
         transverse shear (the D-Claw choice; cheaper, and the wave speed of the
         time step is ``sqrt(g_0 H)`` instead of ``sqrt(k_pass g_0 H)``).
+    closed_boundaries : {"free_slip", "rough"}, optional
+        What closed nodes are to the transverse Coulomb shear (30) of
+        ``earth_pressure="coulomb"``: ``"free_slip"`` (the default, as in
+        GeoClaw and D-Claw) walls carry no shear, so a one-row strip between
+        closed edges behaves as the same strip looped across; ``"rough"``
+        walls resist the flow along them with the Coulomb shear, for flumes
+        and channels. Either way a closed node stops the flow normal to it.
     pore_pressure_diffusion : {"series", "first_term"}, optional
         Form of (63) used for pore-pressure diffusion: the full series, or the
         paper's approximation (first term for h / sqrt(4 D t) > 0.5, else 0).
@@ -105,9 +135,9 @@ class CoulombMixtureFlow(Component):
     order : {1, 2}, optional
         Spatial order of the reconstruction.
     cfl : float, optional
-        Courant number in (0, 1).
+        Courant number in [0.01, 1).
     g : float, optional
-        Gravitational acceleration (m/s2, > 0).
+        Gravitational acceleration (m/s2, in (0, 100]).
     dry_thickness : float, optional
         Thickness (m, >= 0) below which a cell keeps its mass but has zero
         velocity.
@@ -235,13 +265,25 @@ class CoulombMixtureFlow(Component):
             "mapping": "node",
             "doc": "Pore-fluid pressure at the base of the flowing mixture",
         },
+        "mass_flow__pore_pressure_drainage_age": {
+            "dtype": float,
+            "intent": "inout",
+            "optional": True,
+            "units": "-",
+            "mapping": "node",
+            "doc": (
+                "Drainage age D t / h^2 of the basal pore pressure, (63): a "
+                "layer of this age has drained as far as a fresh one of its "
+                "thickness in t (kept so that a run can be resumed)"
+            ),
+        },
         "mass_flow__max_thickness": {
             "dtype": float,
             "intent": "out",
             "optional": False,
             "units": "m",
             "mapping": "node",
-            "doc": "Largest vertical flow thickness since the component was made",
+            "doc": "Largest vertical flow thickness since the maxima were reset",
         },
         "mass_flow__max_speed": {
             "dtype": float,
@@ -249,7 +291,7 @@ class CoulombMixtureFlow(Component):
             "optional": False,
             "units": "m/s",
             "mapping": "node",
-            "doc": "Largest along-bed flow speed since the component was made",
+            "doc": "Largest along-bed flow speed since the maxima were reset",
         },
     }
 
@@ -264,6 +306,7 @@ class CoulombMixtureFlow(Component):
         hydraulic_diffusivity=0.0,
         pore_pressure_ratio=0.0,
         earth_pressure="coulomb",
+        closed_boundaries="free_slip",
         pore_pressure_diffusion="series",
         pore_pressure_transport="pressure",
         curvature=True,
@@ -297,7 +340,7 @@ class CoulombMixtureFlow(Component):
             mixture_density, "mixture_density", "(0, inf)", lambda x: x > 0
         )
         viscosity = checked_number(
-            fluid_viscosity, "fluid_viscosity", "[0, inf)", lambda x: x >= 0
+            fluid_viscosity, "fluid_viscosity", "[0, 1e4] Pa s", lambda x: 0 <= x <= 1e4
         )
         volume_fraction = checked_number(
             fluid_volume_fraction, "fluid_volume_fraction", "[0, 1]", unit_interval
@@ -308,16 +351,23 @@ class CoulombMixtureFlow(Component):
         self._kappa = checked_number(
             pore_pressure_ratio, "pore_pressure_ratio", "[0, 1]", unit_interval
         )
-        gravity = checked_number(g, "g", "(0, inf)", lambda x: x > 0)
-        cfl = checked_number(cfl, "cfl", "(0, 1)", lambda x: 0 < x < 1)
+        gravity = checked_number(g, "g", "(0, 100] m/s2", lambda x: 0 < x <= 100)
+        cfl = checked_number(cfl, "cfl", "[0.01, 1)", lambda x: 0.01 <= x < 1)
         dry_thickness = checked_number(
             dry_thickness, "dry_thickness", "[0, inf)", lambda x: x >= 0
         )
         check_choice(earth_pressure, "earth_pressure", _EARTH_PRESSURE)
+        check_choice(closed_boundaries, "closed_boundaries", _CLOSED_BOUNDARIES)
         check_choice(
             pore_pressure_diffusion, "pore_pressure_diffusion", _DIFFUSION_METHODS
         )
+        if isinstance(order, (bool, np.bool_)):
+            raise ValueError(f"order: must be one of (1, 2), not {order!r}")
         check_choice(order, "order", (1, 2))
+        curvature = checked_flag(curvature, "curvature")
+        lateral_viscous_stress = checked_flag(
+            lateral_viscous_stress, "lateral_viscous_stress"
+        )
         check_choice(
             pore_pressure_transport, "pore_pressure_transport", _TRANSPORT_MODES
         )
@@ -341,6 +391,7 @@ class CoulombMixtureFlow(Component):
             ),
             denominator_floor=DENOMINATOR_FLOOR,
             rheology=COULOMB,
+            rough_walls=closed_boundaries == "rough",
         )
         self._stepper = SSPRK2Stepper(
             self._kinds,
@@ -350,21 +401,27 @@ class CoulombMixtureFlow(Component):
             internal_stress=coulomb,
             backend=backend,
         )
+        self._first_term = pore_pressure_diffusion == "first_term"
         self._allocate()
-        self._validate_fields()
+        self._check_fields()
         self._bind_fields()
-        self._read_pore_pressure(validate=True)
+        core = self._kinds == CORE
+        given = "mass_flow__basal_pore_pressure" in grid.at_node
+        self._read_pore_pressure(core, core if given else np.zeros_like(core))
 
         # Validation is complete: from here on the grid may be changed.
         self.initialize_output_fields()
-        for name in ("mass_flow__x_velocity", "mass_flow__y_velocity"):
+        optional = ["mass_flow__x_velocity", "mass_flow__y_velocity"]
+        optional += ["mass_flow__basal_pore_pressure"]
+        if diffusivity > 0.0:
+            optional.append(_AGE_FIELD)
+        for name in optional:
             if name not in grid.at_node:
                 grid.add_zeros(name, at="node", units=self._info[name]["units"])
-        if "mass_flow__basal_pore_pressure" not in grid.at_node:
-            grid.add_zeros("mass_flow__basal_pore_pressure", at="node", units="Pa")
         self._bind_fields()
         nrows, ncols = shape
         self._write_pore_pressure((0, nrows, 0, ncols))
+        self._remember_fields()
 
     # -- public API -------------------------------------------------------------
 
@@ -455,7 +512,9 @@ class CoulombMixtureFlow(Component):
 
         The thickness on core nodes is added to ``topographic__elevation`` and, if
         it exists, to ``soil__depth``; thickness, velocity and pore pressure are
-        then set to zero.
+        then set to zero. Mass released later on the same grid takes
+        ``pore_pressure_ratio`` again (see :attr:`is_at_rest` and the class
+        docstring on fields between calls).
         """
         at_node = self._grid.at_node
         core = self._grid.core_nodes
@@ -468,18 +527,61 @@ class CoulombMixtureFlow(Component):
             "mass_flow__x_velocity",
             "mass_flow__y_velocity",
             "mass_flow__basal_pore_pressure",
+            _AGE_FIELD,
         ):
-            at_node[name][core] = 0.0
+            if name in at_node:
+                at_node[name][core] = 0.0
         for plane in self._stepper.scalars:
             plane.reshape(-1)[core] = 0.0
-        self._written_pressure.reshape(-1)[core] = 0.0
+        for written in (self._written_pressure, self._written_ratio):
+            written.reshape(-1)[core] = 0.0
+        self._remember_fields()
         self._stepper.is_at_rest = False
+
+    def reset_maxima(self):
+        """Start the running maxima afresh from the current state, e.g. for
+        per-event hazard maps in a model that releases many events on one grid.
+
+        A new component keeps the maxima already in the fields, so that a run
+        can be resumed from saved fields; call this to start a new event.
+        """
+        self._sync_from_fields()
+        maxima = self._stepper.maxima
+        thickness, speed = self._current_state_maxima()
+        maxima.thickness[:] = thickness
+        maxima.speed[:] = speed
+
+    def _current_state_maxima(self):
+        """Thickness and along-bed speed of the current state on core nodes."""
+        stepper = self._stepper
+        nrows, ncols = self._shape
+        stepper.update_geometry((0, nrows, 0, ncols))
+        geometry = stepper.geometry
+        speed = along_bed_speed(
+            stepper.x_velocity, stepper.y_velocity, geometry.slope_x, geometry.slope_y
+        )
+        core = self._kinds == CORE
+        return np.where(core, stepper.thickness, 0.0), np.where(core, speed, 0.0)
 
     # -- fields -----------------------------------------------------------------
 
-    def _validate_fields(self):
-        """Check the input fields; raise ValueError before anything is changed."""
+    def _check_fields(self):
+        """Check the grid's fields (at construction and at every call); raise
+        before anything is changed."""
         at_node = self._grid.at_node
+        for name, info in self._info.items():
+            if name not in at_node:
+                continue
+            field = at_node[name]
+            if field.dtype != np.float64:
+                raise ValueError(
+                    f"{name}: must hold float64 values, not {field.dtype} (convert "
+                    "it with .astype(float) before adding it to the grid)"
+                )
+            if info["intent"] != "in" and not field.flags.writeable:
+                raise ValueError(
+                    f"{name}: must be writeable (the component updates it)"
+                )
         core = self._kinds.reshape(-1) == CORE
         usable = self._kinds.reshape(-1) != CLOSED
         z = at_node["topographic__elevation"]
@@ -494,27 +596,37 @@ class CoulombMixtureFlow(Component):
                 "mass_flow__thickness: must be finite and in [0, inf) on core nodes"
             )
         for name in ("mass_flow__x_velocity", "mass_flow__y_velocity"):
-            if name in at_node and not np.all(np.isfinite(at_node[name][core])):
-                raise ValueError(f"{name}: must be finite on core nodes")
-        if "mass_flow__basal_pore_pressure" in at_node:
-            p = at_node["mass_flow__basal_pore_pressure"][core]
-            if not np.all(np.isfinite(p)) or np.any(p < 0.0):
+            if name not in at_node:
+                continue
+            values = at_node[name][core]
+            if not np.all(np.isfinite(values)) or np.any(abs(values) > MAX_SPEED):
                 raise ValueError(
-                    "mass_flow__basal_pore_pressure: must be finite and in "
-                    "[0, sigma_0] on core nodes"
+                    f"{name}: must be finite and in [-{MAX_SPEED:g}, {MAX_SPEED:g}] "
+                    "m/s on core nodes (faster than any gravity flow on Earth)"
                 )
+        for name in ("mass_flow__basal_pore_pressure", _AGE_FIELD):
+            if name in at_node:
+                values = at_node[name][core]
+                if not np.all(np.isfinite(values)) or np.any(values < 0.0):
+                    raise ValueError(
+                        f"{name}: must be finite and in [0, inf) on core nodes"
+                    )
 
     def _allocate(self):
         shape = self._shape
-        if self._stepper.looped:
-            self._bed = np.empty(shape)
-        else:
-            self._bed = self._grid.at_node["topographic__elevation"].reshape(shape)
+        self._bed = np.zeros(shape) if self._stepper.looped else None
         self._written_pressure = np.zeros(shape)
+        self._written_ratio = np.zeros(shape)
+        self._written_thickness = np.zeros(shape)
+        self._written_bed = np.zeros(shape)
 
     def _bind_fields(self):
-        """Bind the grid's fields (zeros for optional ones not there yet)."""
+        """Bind the grid's fields, as they are now (a field may have been replaced
+        between calls); zeros for optional ones not there yet."""
         at_node = self._grid.at_node
+        topography = at_node["topographic__elevation"].reshape(self._shape)
+        if self._stepper.looped:
+            self._bed[:] = topography
         views = []
         for name in (
             "mass_flow__thickness",
@@ -525,48 +637,79 @@ class CoulombMixtureFlow(Component):
         ):
             field = at_node[name] if name in at_node else np.zeros(self._shape)
             views.append(field.reshape(self._shape))
-        self._stepper.bind(self._bed, *views)
+        bed = self._bed if self._stepper.looped else topography
+        self._stepper.bind(bed, *views)
+        if self._stepper.looped:
+            self._stepper.copy_to_ghosts(self._bed, *views[:3])
 
-    def _read_pore_pressure(self, validate=False):
-        """Undrained scalar from the field (age 0), or kappa where there is none."""
+    def _remember_fields(self):
+        """Keep what the component wrote, to tell the user's edits between calls."""
+        at_node = self._grid.at_node
+        self._written_thickness[:] = self._stepper.thickness
+        self._written_bed[:] = at_node["topographic__elevation"].reshape(self._shape)
+
+    def _read_pore_pressure(self, cells, edited):
+        """The transported pore-pressure state of ``cells`` from the fields.
+
+        Where the user wrote a pore pressure (``edited``), it is read as an
+        undrained state (or drained as far as the drainage-age field says); a
+        pore pressure of 0 under mass means "not given": ``kappa`` applies. Mass
+        added without a pressure takes ``kappa`` and mixes with what was there.
+        Cells not in ``cells`` keep their state, drainage age included.
+        """
         at_node = self._grid.at_node
         stepper = self._stepper
         pressure_mode = self._parameters.pressure_mode
-        core = self._kinds == CORE
-        stepper.scalars[:] = 0.0
-        if "mass_flow__basal_pore_pressure" not in at_node:
-            ratio = np.where(core, self._kappa, 0.0)
-            sigma0 = self._static_normal_stress() if pressure_mode else None
-        else:
+        thickness = stepper.thickness
+        sigma0 = self._static_normal_stress()
+        if "mass_flow__basal_pore_pressure" in at_node:
             pressure = at_node["mass_flow__basal_pore_pressure"].reshape(self._shape)
-            sigma0 = self._static_normal_stress()
-            if validate:
-                limit = sigma0 * (1.0 + 1e-9) + 1e-9
-                if np.any(pressure[core] > limit[core]):
-                    raise ValueError(
-                        "mass_flow__basal_pore_pressure: must be in [0, sigma_0] on "
-                        "core nodes, sigma_0 = rho g_0 H being the static basal "
-                        "normal stress (lambda <= 1)"
-                    )
-            wet = core & (sigma0 > 0.0)
-            ratio = np.zeros(self._shape)
-            ratio[wet] = np.minimum(pressure[wet] / sigma0[wet], 1.0)
-        stepper.scalars[0] = ratio * sigma0 if pressure_mode else ratio
-        if not np.any(ratio > 0.0):
-            stepper.set_scalar_count(0)
         else:
+            pressure = np.zeros(self._shape)
+        wet = cells & (sigma0 > 0.0)
+        limit = sigma0 * (1.0 + 1e-9) + 1e-9
+        if np.any(pressure[wet & edited] > limit[wet & edited]):
+            raise ValueError(
+                "mass_flow__basal_pore_pressure: must be in [0, sigma_0] on "
+                "core nodes, sigma_0 = rho g_0 H being the static basal "
+                "normal stress (lambda <= 1)"
+            )
+        age = np.zeros(self._shape)
+        if _AGE_FIELD in at_node and self._parameters.diffusivity > 0.0:
+            age[edited] = at_node[_AGE_FIELD].reshape(self._shape)[edited]
+        # A pressure of 0 under mass that has not drained means "not given".
+        given = wet & edited & ((pressure > 0.0) | (age > 0.0))
+        ratio = np.where(wet & edited, self._kappa, 0.0)
+        fraction = drained_fraction(age[given], self._first_term)
+        drained = fraction > 0.0
+        observed = np.minimum(pressure[given] / sigma0[given], 1.0)
+        ratio[given] = np.where(
+            drained, observed / np.where(drained, fraction, 1.0), self._kappa
+        )
+        added = wet & ~edited
+        if np.any(added):
+            old = self._written_thickness[added]
+            new = np.maximum(thickness[added], old)
+            ratio[added] = (
+                old * self._written_ratio[added] + (new - old) * self._kappa
+            ) / new
+        value = ratio * sigma0 if pressure_mode else ratio
+        stepper.scalars[0][cells] = value[cells]
+        stepper.scalars[1][cells] = np.where(given, age, 0.0)[cells]
+        if stepper.scalar_count == 0 and np.any(stepper.scalars[0] > 0.0):
             stepper.set_scalar_count(2 if self._parameters.diffusivity > 0.0 else 1)
 
     def _write_pore_pressure(self, box):
-        """p_bed = lambda sigma_0 on the box (rows r0:r1, columns c0:c1)."""
+        """p_bed = lambda sigma_0 (and the drainage age) on the box (rows r0:r1,
+        columns c0:c1)."""
         r0, r1, c0, c1 = box
         if r1 <= r0:
             return
+        at_node = self._grid.at_node
         stepper = self._stepper
         window = (slice(r0, r1), slice(c0, c1))
-        pressure = self._grid.at_node["mass_flow__basal_pore_pressure"].reshape(
-            self._shape
-        )
+        core = self._kinds[window] == CORE
+        pressure = at_node["mass_flow__basal_pore_pressure"].reshape(self._shape)
         if stepper.scalar_count:
             stepper.update_geometry(box)
             stepper.prepare(stepper.state, box)
@@ -575,30 +718,43 @@ class CoulombMixtureFlow(Component):
                 self._parameters.density, coefficients.normal_gravity,
                 stepper.thickness,
             )  # fmt: skip
-            pressure[window] = np.where(
-                self._kinds[window] == CORE,
-                (coefficients.pore_pressure_ratio * sigma0)[window],
-                0.0,
-            )
+            ratio = np.where(core, coefficients.pore_pressure_ratio[window], 0.0)
+            pressure[window] = np.where(core, (ratio * sigma0[window]), 0.0)
+            self._written_ratio[window] = ratio
         else:
-            pressure[window][self._kinds[window] == CORE] = 0.0
+            pressure[window][core] = 0.0
+            self._written_ratio[window][core] = 0.0
+        if stepper.scalar_count == 2:
+            at_node[_AGE_FIELD].reshape(self._shape)[window] = np.where(
+                core, stepper.scalars[1][window], 0.0
+            )
         self._written_pressure[window] = pressure[window]
 
     def _sync_from_fields(self):
-        """Re-read the grid's fields: users may change them between calls."""
+        """Check and re-read the grid's fields: users may change them between
+        calls. Local edits stay local: only the cells whose thickness or pore
+        pressure changed get a new pore-pressure state."""
+        self._check_fields()
         stepper = self._stepper
         self._bind_fields()
-        pressure = self._grid.at_node["mass_flow__basal_pore_pressure"].reshape(
-            self._shape
-        )
-        if not np.array_equal(pressure, self._written_pressure):
-            self._read_pore_pressure()
+        at_node = self._grid.at_node
+        pressure = at_node["mass_flow__basal_pore_pressure"].reshape(self._shape)
+        core = self._kinds == CORE
+        edited = core & (pressure != self._written_pressure)
+        cells = edited | (core & (stepper.thickness != self._written_thickness))
+        topography = at_node["topographic__elevation"].reshape(self._shape)
+        if (
+            np.any(cells)
+            or not np.array_equal(topography, self._written_bed)
+            or np.any(stepper.x_velocity[core] != 0.0)
+            or np.any(stepper.y_velocity[core] != 0.0)
+        ):
+            stepper.is_at_rest = False
+        if np.any(cells):
+            self._read_pore_pressure(cells, edited)
             self._written_pressure[:] = pressure
         if stepper.looped:
-            self._bed[:] = self._grid.at_node["topographic__elevation"].reshape(
-                self._shape
-            )
-            stepper.copy_to_ghosts(self._bed, *stepper.state[:3], stepper.scalars)
+            stepper.copy_to_ghosts(stepper.scalars)
         stepper.find_wet_box()
 
     def _static_normal_stress(self):
@@ -618,4 +774,5 @@ class CoulombMixtureFlow(Component):
         self._sync_from_fields()
         elapsed, touched = self._stepper.advance(duration, stop_at_rest)
         self._write_pore_pressure(touched)
+        self._remember_fields()
         return elapsed

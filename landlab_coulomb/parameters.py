@@ -19,11 +19,14 @@ from .analytic import earth_pressure_coefficients
 #: ``dy`` (m); ``diffusivity`` ``D`` (m2/s); ``drag_coefficient`` ``3 v_f mu /
 #: rho`` and ``viscosity`` ``v_f mu / rho`` (m2/s, 0 without lateral viscosity);
 #: ``denominator_floor`` of ``g_0``; ``rheology``, a
-#: :mod:`~landlab_coulomb.physics.basal_rheology` constant.
+#: :mod:`~landlab_coulomb.physics.basal_rheology` constant; ``rough_walls``:
+#: closed nodes carry the transverse shear (30) (default False: free-slip,
+#: ``docs/decisions/free-slip-closed-walls.md``).
 Parameters = namedtuple(
     "Parameters",
     "order curvature pressure_mode first_term density gravity dry_thickness dx dy "
-    "diffusivity drag_coefficient viscosity denominator_floor rheology",
+    "diffusivity drag_coefficient viscosity denominator_floor rheology rough_walls",
+    defaults=(False,),
 )
 
 #: Node arrays of the material: ``tan(phi_bed)``, ``k_act`` and ``k_pass`` of
@@ -59,15 +62,24 @@ def check_choice(value, name, choices):
 def checked_number(value, name, allowed, is_allowed):
     """``float(value)``, or a ValueError naming the parameter and its range.
 
+    Strings and booleans are refused: ``"0.5"`` or ``True`` is a mistake, not a
+    number.
+
     Examples
     --------
-    >>> checked_number("0.5", "cfl", "(0, 1)", lambda x: 0 < x < 1)
+    >>> checked_number(0.5, "cfl", "(0, 1)", lambda x: 0 < x < 1)
     0.5
     >>> checked_number(2.0, "cfl", "(0, 1)", lambda x: 0 < x < 1)
     Traceback (most recent call last):
     ...
     ValueError: cfl: must be in (0, 1), not 2.0
+    >>> checked_number("0.5", "cfl", "(0, 1)", lambda x: 0 < x < 1)
+    Traceback (most recent call last):
+    ...
+    ValueError: cfl: must be a number in (0, 1), not '0.5'
     """
+    if isinstance(value, (str, bytes, bool, np.bool_)):
+        raise ValueError(f"{name}: must be a number in {allowed}, not {value!r}")
     try:
         number = float(value)
     except (TypeError, ValueError):
@@ -77,6 +89,28 @@ def checked_number(value, name, allowed, is_allowed):
     if not math.isfinite(number) or not is_allowed(number):
         raise ValueError(f"{name}: must be in {allowed}, not {value!r}")
     return number
+
+
+#: Largest friction angle accepted (degrees): k_pass of (24) grows without bound
+#: as phi_int nears 90 degrees, and with it the wave speed of the time step.
+MAX_FRICTION_ANGLE = 70.0
+
+
+def checked_flag(value, name):
+    """``value`` as a bool, or a ValueError unless it is one (``"no"`` is not).
+
+    Examples
+    --------
+    >>> checked_flag(np.True_, "curvature")
+    True
+    >>> checked_flag("no", "curvature")
+    Traceback (most recent call last):
+    ...
+    ValueError: curvature: must be True or False, not 'no'
+    """
+    if not isinstance(value, (bool, np.bool_)):
+        raise ValueError(f"{name}: must be True or False, not {value!r}")
+    return bool(value)
 
 
 def tangent_of_angle(angle, name, number_of_nodes, shape):
@@ -99,9 +133,13 @@ def tangent_of_angle(angle, name, number_of_nodes, shape):
     if (
         not np.all(np.isfinite(values))
         or np.any(values < 0.0)
-        or np.any(values >= 90.0)
+        or np.any(values > MAX_FRICTION_ANGLE)
     ):
-        raise ValueError(f"{name}: must be in [0, 90) degrees")
+        raise ValueError(
+            f"{name}: must be in [0, {MAX_FRICTION_ANGLE:g}] degrees (steeper "
+            "angles make the earth-pressure wave speed and the time step "
+            "impractical)"
+        )
     return np.tan(np.radians(values)).reshape(shape)
 
 

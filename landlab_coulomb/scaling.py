@@ -689,22 +689,26 @@ TABLE_1_DISCREPANCIES: Mapping[tuple[str, str], str] = MappingProxyType(
             "1e-3 * sqrt(1000/9.81) / 2^2 = 1e-3 * 10.10 / 4 = 2.52e-3, which "
             "rounds to 0.003 at the table's one significant figure. The printed "
             "value looks truncated rather than rounded (it would need "
-            "g >= 10.2 m/s2). Minor: the two differ by 26 %."
+            "g >= 10.0 m/s2: D sqrt(L/g)/H^2 <= 0.0025 for g >= 1000/10^2). "
+            "Minor: the two differ by 26 %."
         ),
         ("elm", "quasi_reynolds_number"): (
             "Printed 8e10; (58) with the printed inputs gives N_R = rho H "
             "sqrt(g L)/(v_f mu) = 1200 * 10 * sqrt(9.81 * 2000) / (0.5 * 2e-5) "
-            "= 1.68e11 (2e11 at one figure). The printed value is reproduced, "
-            "8.4e10, if v_f is left out (mu instead of v_f mu), a factor 1/v_f "
-            "= 2. The other three columns do include v_f."
+            "= 1.68e11 (2e11 at one figure). One thickness explains this and "
+            "the N_p entry: with H = 5 m and the other printed inputs (v_f "
+            "included, as in the other three columns) N_R = 8.4e10, the "
+            "printed 8e10. Leaving v_f out at H = 10 m gives the same 8.4e10, "
+            "but it would not explain N_p."
         ),
         ("elm", "pore_pressure_number"): (
             "Printed 0.06; (61) with the printed inputs gives N_p = D sqrt(L/g)"
             "/H^2 = 0.1 * sqrt(2000/9.81) / 10^2 = 0.1 * 14.28 / 100 = 0.0143 "
-            "(0.01 at one figure), four times smaller. Reproducing 0.06 needs "
-            "H ~ 4.9 m (about half the tabulated 10 m, which the Savage number "
-            "of the same column does use) or D ~ 0.42 m2/s. No printed input "
-            "explains it; the recomputed value is used here."
+            "(0.01 at one figure), four times smaller. H = 5 m, the thickness "
+            "that reproduces the printed N_R, gives 0.1 * 14.28 / 25 = 0.057, "
+            "the printed 0.06: both Elm entries were computed with H = 5 m, "
+            "while the aspect ratio and the Savage number of the column use "
+            "the tabulated 10 m. The recomputed value (H = 10 m) is used here."
         ),
     }
 )

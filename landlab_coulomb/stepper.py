@@ -23,6 +23,7 @@ import numpy as np
 
 from .backends import get_backend
 from .physics import lateral_viscosity
+from .physics.pore_pressure import drain_at_rest
 from .raster.neighbours import copy_planes_to_ghosts, looped_twins
 from .raster.wet_region import face_regions, grown, is_empty, union, update_region
 from .state import (
@@ -279,11 +280,30 @@ class SSPRK2Stepper:
         self.find_wet_box(region)
         return dt, moved
 
+    def drain_at_rest(self, region, duration):
+        """Drain a deposit at rest for ``duration`` seconds in one step."""
+        if self.scalar_count == 2 and not is_empty(region):
+            self.update_geometry(grown(region, self.shape))
+            p = self.parameters
+            drain_at_rest(
+                self.state, self.kinds, self.geometry.cos_theta, p.diffusivity,
+                duration, region,
+            )  # fmt: skip
+            self.copy_to_ghosts(self.scalars)
+
     def advance(self, duration, stop_at_rest):
         """Sub-step through ``duration`` seconds (or to rest); returns
         ``(elapsed, touched)``, ``touched`` the union of the regions updated."""
         touched = self.region()
         elapsed = 0.0
+        if self.is_at_rest:
+            # A deposit at rest stays at rest (its pore pressure only falls), so
+            # the whole duration is one step of drainage (docs/decisions/rest.md).
+            if stop_at_rest:
+                return 0.0, touched
+            self.drain_at_rest(touched, duration)
+            self.time += duration
+            return duration, touched
         while elapsed < duration:
             touched = union(touched, self.region())
             remaining = duration - elapsed

@@ -652,3 +652,11 @@ def test_cap_validity_means_rear_never_moves_upslope():
         ) / (2 * e)
         rear = m * t - Ldot
         assert bool(np.all(rear >= 0)) is expect
+
+
+def test_k_act_exceeds_one_near_phi_bed_equal_phi_int():
+    """Issue 9: k_act <= 1 fails near phi_bed = phi_int (33/31 deg: 1.256);
+    k_pass >= 1 and k_act <= k_pass hold."""
+    k_act, k_pass = an.earth_pressure_coefficients(33.0, 31.0)
+    assert float(k_act) == pytest.approx(1.256, abs=5e-4)
+    assert 1.0 <= k_act <= k_pass

@@ -246,7 +246,7 @@ def test_friction_angle_array_of_wrong_size_raises(name, size):
 
 def test_friction_angle_arrays_accepted():
     grid = _wet_grid()
-    angles = np.linspace(0.0, 89.0, grid.number_of_nodes)
+    angles = np.linspace(0.0, 70.0, grid.number_of_nodes)  # the allowed range
     CoulombMixtureFlow(
         grid,
         earth_pressure="hydrostatic",

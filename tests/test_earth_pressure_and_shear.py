@@ -122,6 +122,7 @@ def _mound(earth_pressure, internal_friction_angle, boundaries, seed=5, n=26):
         pore_pressure_ratio=0.3,
         fluid_viscosity=0.0 if boundaries == "looped" else 5.0,
         hydraulic_diffusivity=0.0 if boundaries == "looped" else 0.01,
+        closed_boundaries="rough",
     )
     return grid, flow
 
@@ -194,6 +195,7 @@ def _column_collapse(cells_per_width, closure, max_time):
         grid,
         internal_friction_angle=40.0,
         bed_friction_angle=30.0,
+        closed_boundaries="rough",
         **CLOSURES[closure],
     )
     flow.run_until_rest(max_time)

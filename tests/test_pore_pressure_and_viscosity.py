@@ -938,6 +938,7 @@ def _channel(
     kappa=1.0,
     bed_friction_angle=30.0,
     earth_pressure="hydrostatic",
+    closed_boundaries="free_slip",
 ):
     """A slab of bed-normal h = 0.1 m and ``length`` m in a channel along the fall
     line of a 10 deg plane, width 2Y = aspect * h over ``ncross`` cells, closed
@@ -971,6 +972,7 @@ def _channel(
         fluid_viscosity=CHANNEL_MU,
         lateral_viscous_stress=lateral,
         earth_pressure=earth_pressure,
+        closed_boundaries=closed_boundaries,
     )
     flow.run_one_step(t_end)
     mid = n_up + n_slab // 2
@@ -1068,8 +1070,9 @@ def test_channel_coulomb_wall_shear_at_lambda_half(ncross, aspect):
     y, plain, exact, centre, _, _, _ = _channel(ncross, aspect, True, **options)
     assert np.max(np.abs(plain - exact)) / centre < 0.02
     _, rough, _, _, _, v_max, unsettled = _channel(
-        ncross, aspect, True, earth_pressure="coulomb", **options
-    )
+        ncross, aspect, True, earth_pressure="coulomb", closed_boundaries="rough",
+        **options,
+    )  # fmt: skip
     middle = ncross // 2
     assert np.all(rough <= exact + 0.02 * centre)
     assert exact[middle] - rough[middle] > 0.02 * centre

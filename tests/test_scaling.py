@@ -394,3 +394,23 @@ def test_advise_requires_diffusivity_with_permeability():
     assert any("hydraulic_diffusivity not given" in w for w in adv.warnings)
     with pytest.raises(ValueError, match="solid_volume_fraction"):
         sc.advise(1.0, 100.0, 2700.0, 1000.0, 1.2, 1e-3)
+
+
+def test_table_1_elm_one_thickness_and_yake_dake_gravity():
+    """Issue 9: H = 5 m with every other printed Elm input reproduces both
+    printed values (N_R 8e10 with v_f, N_p 0.06); Yake Dake's printed 0.002 is
+    a truncation for g >= 10.0 m/s2 (N_p = 0.0025 exactly at g = 10.0)."""
+    elm = sc.TABLE_1["elm"]
+    n_r = sc.quasi_reynolds_number(
+        elm.mixture_density, 5.0, elm.length, elm.fluid_volume_fraction,
+        elm.fluid_viscosity,
+    )  # fmt: skip
+    assert sc.round_significant(n_r) == elm.printed["quasi_reynolds_number"]
+    n_p = sc.pore_pressure_number(elm.hydraulic_diffusivity, 5.0, elm.length)
+    assert sc.round_significant(n_p) == elm.printed["pore_pressure_number"]
+    yd = sc.TABLE_1["yake_dake"]
+    at_10 = sc.pore_pressure_number(
+        yd.hydraulic_diffusivity, yd.thickness, yd.length, g=10.0
+    )
+    assert at_10 == pytest.approx(0.0025, rel=1e-12)
+    assert "10.0" in sc.TABLE_1_DISCREPANCIES[("yake_dake", "pore_pressure_number")]

@@ -75,6 +75,6 @@ def _pass(
     velocity = velocities[1 - direction if shear else direction]
     return internal_stress_pass(
         direction, shear, state.thickness, coefficients, kinds, materials,
-        geometry.cos_theta, velocity, memory, dt, parameters.dry_thickness,
-        (parameters.dx, parameters.dy)[direction], region,
+        geometry, velocity, memory, dt, parameters.dry_thickness,
+        (parameters.dx, parameters.dy)[direction], region, parameters.rough_walls,
     )  # fmt: skip

@@ -40,26 +40,9 @@ def _free_surface_difference(r, c, rn, cn, thickness, bed, dry_thickness):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def outflow_bed_step(bed, kinds, r, c, r_open, c_open, r_inner, c_inner):
-    """``b_ghost - b`` of cell ``(r, c)``'s outflow ghost beyond an open
-    neighbour ``(r_open, c_open)``: the bed continues the slope from the inner
-    neighbour ``(r_inner, c_inner)`` (flat if it has no bed), and the flow
-    continues unchanged (``docs/decisions/open-edges.md``). 0 if the neighbour is
-    not open.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> kinds = np.array([[1, 0, 0]], dtype=np.int8)  # OPEN, CORE, CORE
-    >>> bed = np.array([[9.0, 5.0, 6.0]])
-    >>> float(outflow_bed_step(bed, kinds, 0, 1, 0, 0, 0, 2))
-    -1.0
-    """
-    if not (has_bed(kinds, r_open, c_open) and kinds[r_open, c_open] == OPEN):
-        return 0.0
-    if not has_bed(kinds, r_inner, c_inner):
-        return 0.0
-    return bed[r, c] - bed[r_inner, c_inner]
+def _is_open(kinds, r, c):
+    """Whether node ``(r, c)`` exists and is open."""
+    return has_bed(kinds, r, c) and kinds[r, c] == OPEN
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -106,13 +89,19 @@ def cell_slopes(
     back = (
         -_free_surface_difference(r, c, rm, cm, thickness, bed, dry_thickness)
         if use_m
-        else -outflow_bed_step(bed, kinds, r, c, rm, cm, rp, cp)
+        else 0.0
     )
     ahead = (
         _free_surface_difference(r, c, rp, cp, thickness, bed, dry_thickness)
         if use_p
-        else outflow_bed_step(bed, kinds, r, c, rp, cp, rm, cm)
+        else 0.0
     )
+    # The outflow ghost beyond an open neighbour continues the free surface
+    # from the wet side opposite (docs/decisions/open-edges.md).
+    if _is_open(kinds, rm, cm) and use_p and is_wet(thickness[rp, cp], dry_thickness):
+        back = ahead
+    if _is_open(kinds, rp, cp) and use_m and is_wet(thickness[rm, cm], dry_thickness):
+        ahead = back
     slope_eta[direction, r, c] = minmod(back, ahead)
     slope_h[direction, r, c] = _limited(thickness, r, c, rm, cm, rp, cp, use_m, use_p)
     # A dry neighbour's velocity and scalars are no data: using them as zeros

@@ -163,6 +163,7 @@ def explicit_update(
                     h_in, slopes.free_surface[1, r, c], slopes.thickness[1, r, c],
                     geometry.slope_y[r, c], dy, dry,
                 ),
+                dry,
             )  # fmt: skip
             # Lateral viscous stresses, v_f mu h lap(v) of (39).
             viscous_x, viscous_y = lateral_viscous_force(
@@ -226,7 +227,11 @@ def explicit_update(
                 )
             stage_ratio[r, c] = lam
             stage_friction[r, c] = friction
-    return moved_row.sum(), clipped_row.sum(), outflow_row.sum()
+    # In row order, whatever the thread count (a parallel sum is not).
+    outflow = 0.0
+    for i in range(n):
+        outflow += outflow_row[i]
+    return moved_row.sum(), clipped_row.sum(), outflow
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
@@ -255,8 +260,7 @@ def basal_update(
             g0 = stage_coefficients.normal_gravity[r, c]
             u, v = resist_basal_motion(
                 parameters, geometry, r, c, h, out_u[r, c], out_v[r, c],
-                state_in.x_velocity[r, c],
-                state_in.y_velocity[r, c],
+                state_in.x_velocity[r, c], state_in.y_velocity[r, c],
                 stage_coefficients.friction_coefficient[r, c], g0, dt_project,
             )  # fmt: skip
             out_u[r, c] = u

@@ -295,3 +295,239 @@ def _classify(strain, force, diag0, step, lower, upper, new_state):
             new_state[f] = 1
         else:
             new_state[f] = 0
+
+
+# -- the cyclic chain -----------------------------------------------------------
+#
+# A periodic line of n cells has n faces: face f lies between cells f - 1
+# (mod n) and f, and ``u_j = u*_j + s_j (F_j - F_{j+1})`` with F_n = F_0. ``A``
+# is then cyclic tridiagonal and singular: a uniform F moves nothing
+# (``docs/decisions/cyclic-chains.md``).
+
+
+@njit(cache=True, error_model="numpy")
+def bounded_cycle_forces(step, strain, lower, upper, force, active, work):
+    """Forces on the ``n`` faces of a cyclic chain of ``n >= 2`` cells: the
+    bounded problem's solution.
+
+    As :func:`bounded_chain_forces`, with face ``f`` between cells ``f - 1``
+    (mod ``n``) and ``f``, so that ``step``, ``strain``, ``lower``, ``upper``,
+    ``force`` and ``active`` all have shape ``(n,)``; there is no end face.
+    With one face at a bound the problem is an open chain between that face's
+    two sides, solved as a tridiagonal system; with every face locked all cells
+    reach the inertia-weighted mean velocity and the forces are fixed up to a
+    uniform value, the one nearest 0 within the bounds if any is.
+
+    Examples
+    --------
+    Two cells of a ring at 2 and 1 m/s exchange momentum through both their
+    faces; each face carries at most 0.2:
+
+    >>> import numpy as np
+    >>> step = np.array([1.0, 1.0])
+    >>> strain = np.array([1.0, -1.0])  # u_0 - u_1, u_1 - u_0
+    >>> bound = np.array([0.2, 0.2])
+    >>> force, active, work = np.zeros(2), np.full(2, 2.0), np.empty((8, 2))
+    >>> _ = bounded_cycle_forces(step, strain, -bound, bound, force, active, work)
+    >>> [round(float(f), 12) + 0.0 for f in force]
+    [-0.2, 0.2]
+    """
+    n = strain.shape[0]
+    diag0, state, new_state = work[4, :n], work[5, :n], work[6, :n]
+    previous = work[7, :n]
+    for f in range(n):
+        diag0[f] = step[f - 1] + step[f]  # step[-1]: the last cell
+        force[f] = min(max(force[f], lower[f]), upper[f])
+    guess = _cyclic_objective(strain, force, diag0, step) <= 0.0
+    if not guess:
+        for f in range(n):
+            force[f] = min(max(0.0, lower[f]), upper[f])
+    _cyclic_classify(strain, force, diag0, step, lower, upper, new_state)
+    for f in range(n):
+        known = active[f] == -1.0 or active[f] == 0.0 or active[f] == 1.0
+        if guess and known and lower[f] < upper[f]:
+            new_state[f] = active[f]
+    for f in range(n):
+        state[f] = previous[f] = 2.0
+    for iteration in range(1, 4 * n + 21):
+        cycle = True
+        for f in range(n):
+            if new_state[f] != previous[f]:
+                cycle = False
+                break
+        all_free = True
+        for f in range(n):
+            previous[f] = state[f]
+            if not (cycle and new_state[f] == 0.0):
+                state[f] = new_state[f]
+            if state[f] != 0.0:
+                all_free = False
+        if all_free:
+            _lock_cycle(step, strain, lower, upper, force)
+        else:
+            _solve_cyclic_active_set(
+                step, strain, lower, upper, state, diag0, work, force
+            )
+        if _cyclic_optimal(strain, force, diag0, step, lower, upper, state):
+            for f in range(n):
+                active[f] = state[f]
+            return iteration
+        _cyclic_classify(strain, force, diag0, step, lower, upper, new_state)
+        unchanged = True
+        for f in range(n):
+            if new_state[f] != state[f]:
+                unchanged = False
+                break
+        if unchanged:
+            break
+    _cyclic_projected_gauss_seidel(strain, diag0, step, lower, upper, force)
+    for f in range(n):
+        active[f] = 2.0
+    return -1
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _cyclic_post_step_strain(strain, force, diag0, step, f, n):
+    """``g_f = d*_f + (A F)_f`` on a cycle: face f's strain after the projection."""
+    high = f + 1 if f + 1 < n else 0
+    return (
+        strain[f] + diag0[f] * force[f] - step[f - 1] * force[f - 1]
+        - step[f] * force[high]
+    )  # fmt: skip
+
+
+@njit(cache=True, error_model="numpy")
+def _cyclic_objective(strain, force, diag0, step):
+    """``1/2 F^T A F + F^T d*`` on a cycle (the kinetic-energy change)."""
+    n = strain.shape[0]
+    total = 0.0
+    for f in range(n):
+        g = _cyclic_post_step_strain(strain, force, diag0, step, f, n)
+        total += 0.5 * force[f] * (g + strain[f])
+    return total
+
+
+@njit(cache=True, error_model="numpy")
+def _cyclic_projected_gauss_seidel(strain, diag0, step, lower, upper, force):
+    """The fallback of :func:`_projected_gauss_seidel` on a cycle."""
+    n = strain.shape[0]
+    for f in range(n):
+        force[f] = min(max(0.0, lower[f]), upper[f])
+    for _ in range(_FALLBACK_SWEEPS):
+        for f in range(n):
+            if lower[f] == upper[f]:
+                continue
+            g = _cyclic_post_step_strain(strain, force, diag0, step, f, n)
+            force[f] = min(max(force[f] - g / diag0[f], lower[f]), upper[f])
+
+
+@njit(cache=True, error_model="numpy")
+def _solve_cyclic_active_set(step, strain, lower, upper, state, diag0, work, force):
+    """Forces with the faces of ``state`` != 0 at their bounds and the others
+    locked, at least one at a bound: the faces after the first bound face
+    ``k``, in order ``k + 1 .. k + n - 1``, form an open tridiagonal system
+    with ``F_k`` on both ends."""
+    n = strain.shape[0]
+    k = 0
+    while state[k] == 0:
+        k += 1
+    force[k] = lower[k] if state[k] < 0 else upper[k]
+    m = n - 1
+    sub, diag, sup, rhs = work[0, :m], work[1, :m], work[2, :m], work[3, :m]
+    for i in range(m):
+        f = k + 1 + i
+        if f >= n:
+            f -= n
+        if state[f] == 0:
+            sub[i] = -step[f - 1]
+            diag[i] = diag0[f]
+            sup[i] = -step[f]
+            rhs[i] = -strain[f]
+            if i == 0:
+                rhs[i] += step[f - 1] * force[k]
+                sub[i] = 0.0
+            if i == m - 1:
+                rhs[i] += step[f] * force[k]
+                sup[i] = 0.0
+        else:
+            sub[i] = 0.0
+            diag[i] = 1.0
+            sup[i] = 0.0
+            rhs[i] = lower[f] if state[f] < 0 else upper[f]
+    _tridiagonal_solve(sub, diag, sup, rhs, rhs)
+    for i in range(m):
+        f = k + 1 + i
+        if f >= n:
+            f -= n
+        force[f] = rhs[i]
+
+
+@njit(cache=True, error_model="numpy")
+def _lock_cycle(step, strain, lower, upper, force):
+    """Every face of a cycle locked: all cells reach the inertia-weighted mean
+    velocity, and the forces are fixed up to a uniform ``c``, which moves
+    nothing; ``c`` is the value nearest 0 that keeps every force within its
+    bounds, if any does."""
+    n = strain.shape[0]
+    # Velocities relative to cell 0, and their mean weighted by 1 / s_j.
+    velocity = 0.0
+    weighted = 0.0
+    weight = 0.0
+    for j in range(n):
+        if j > 0:
+            velocity += strain[j]
+        weighted += velocity / step[j]
+        weight += 1.0 / step[j]
+    mean = weighted / weight
+    velocity = 0.0
+    force[0] = 0.0
+    for j in range(n - 1):
+        if j > 0:
+            velocity += strain[j]
+        force[j + 1] = force[j] + (velocity - mean) / step[j]
+    low = -np.inf
+    high = np.inf
+    for f in range(n):
+        low = max(low, lower[f] - force[f])
+        high = min(high, upper[f] - force[f])
+    shift = min(max(0.0, low), high) if low <= high else 0.5 * (low + high)
+    for f in range(n):
+        force[f] += shift
+
+
+@njit(cache=True, error_model="numpy")
+def _cyclic_optimal(strain, force, diag0, step, lower, upper, state):
+    """:func:`_optimal` on a cycle."""
+    n = strain.shape[0]
+    strain_tol, force_tol = _tolerances(strain, force, diag0, lower, upper)
+    for f in range(n):
+        if lower[f] == upper[f]:
+            continue
+        g = _cyclic_post_step_strain(strain, force, diag0, step, f, n)
+        if force[f] < lower[f] - force_tol or force[f] > upper[f] + force_tol:
+            return False
+        if state[f] < 0 and g < -strain_tol:
+            return False
+        if state[f] > 0 and g > strain_tol:
+            return False
+        if state[f] == 0 and abs(g) > strain_tol:
+            return False
+    return True
+
+
+@njit(cache=True, error_model="numpy")
+def _cyclic_classify(strain, force, diag0, step, lower, upper, new_state):
+    """:func:`_classify` on a cycle."""
+    n = strain.shape[0]
+    for f in range(n):
+        if lower[f] == upper[f]:
+            new_state[f] = -1
+            continue
+        g = _cyclic_post_step_strain(strain, force, diag0, step, f, n)
+        trial = force[f] - g / diag0[f]
+        if trial < lower[f]:
+            new_state[f] = -1
+        elif trial > upper[f]:
+            new_state[f] = 1
+        else:
+            new_state[f] = 0

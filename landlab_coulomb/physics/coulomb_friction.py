@@ -59,9 +59,19 @@ def coulomb_deceleration(
     return coulomb * static_gravity * normal * direction_factor
 
 
+#: Relative size of a residual speed, against the step's friction impulse, that
+#: counts as arrest.
+ARREST_TOLERANCE = 1e-9
+
+
 @njit(cache=True, inline="always", error_model="numpy")
 def project_velocity(u, v, dt, deceleration):
     """Apply ``|u| <- max(0, |u| - dt a)`` to the vector ``(u, v)``.
+
+    A speed left below :data:`ARREST_TOLERANCE` of the step's friction impulse
+    ``dt a`` is arrest: a cell at yield, whose driving impulse equals its
+    Coulomb capacity to round-off, stops instead of creeping
+    (``docs/decisions/arrest-at-yield.md``).
 
     Examples
     --------
@@ -70,12 +80,15 @@ def project_velocity(u, v, dt, deceleration):
     (1.8, 2.4)
     >>> project_velocity(0.3, 0.4, 1.0, 2.0)
     (0.0, 0.0)
+    >>> project_velocity(2.0 + 1e-12, 0.0, 1.0, 2.0)  # at yield
+    (0.0, 0.0)
     """
     speed = math.sqrt(u * u + v * v)
     if speed <= 0.0:
         return 0.0, 0.0
-    reduced = speed - dt * deceleration
-    if reduced <= 0.0:
+    impulse = dt * deceleration
+    reduced = speed - impulse
+    if reduced <= ARREST_TOLERANCE * impulse:
         return 0.0, 0.0
     scale = reduced / speed
     return u * scale, v * scale

@@ -91,16 +91,34 @@ def reconstruction_correction(g_cell, thickness, g_face, thickness_at_face):
 
 @njit(cache=True, inline="always", error_model="numpy")
 def bed_slope_force(
-    order, g0, thickness_in, thickness_after_flux, bed_slope_x, bed_slope_y
-):
+    order, g0, thickness_in, thickness_after_flux, bed_slope_x, bed_slope_y,
+    dry_thickness,
+):  # fmt: skip
     """Force of gravity along the bed on a cell, ``-g_0 H grad(b)`` per unit
     area and density (m2/s2), the cell part of ``-g_0 H grad(eta)``.
 
-    Gravity acts on the mass present after the flux step, so newly wetted front
-    cells are driven as well as braked; at first order the bed force of the mass
-    already there is in the fluxes (``docs/decisions/gravity-with-friction.md``).
+    At second order ``H`` is the stage's input thickness in a cell that was wet,
+    so the source is evaluated at the same time level as the fluxes (the stage
+    is then a forward-Euler step and SSP-RK2 second order in time,
+    ``docs/decisions/gravity-at-stage-input.md``); a cell wetted during the
+    stage takes the mass that arrived, so that new front cells are driven as
+    well as braked. At first order the bed force of the mass already there is
+    in the fluxes, and only the change of ``H`` is added
+    (``docs/decisions/gravity-with-friction.md``).
+
+    Examples
+    --------
+    >>> bed_slope_force(2, 10.0, 2.0, 2.5, -0.5, 0.0, 1e-6)[0]  # wet: H in
+    10.0
+    >>> bed_slope_force(2, 10.0, 0.0, 2.5, -0.5, 0.0, 1e-6)[0]  # wetted: H after
+    12.5
     """
-    weight = thickness_after_flux if order == 2 else thickness_after_flux - thickness_in
+    if order != 2:
+        weight = thickness_after_flux - thickness_in
+    elif is_wet(thickness_in, dry_thickness):
+        weight = thickness_in
+    else:
+        weight = thickness_after_flux
     return -(g0 * weight * bed_slope_x), -(g0 * weight * bed_slope_y)
 
 

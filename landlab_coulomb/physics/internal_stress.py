@@ -19,16 +19,23 @@ are the Coulomb rules on every face: active while extending, passive while
 compressing, locked otherwise. The projection conserves momentum and never adds
 kinetic energy.
 
-A closed neighbour is an immovable wall; a dry, open or looped neighbour ends
-the chain freely. Material at rest is projected like the rest
-(``docs/decisions/bounded-line-projection.md``).
+A closed neighbour is an immovable wall for the normal force, and free-slip for
+the shear unless ``rough_walls``; a dry or open neighbour ends the chain
+freely. A looped line is one cyclic chain where all its cells are wet, and a
+wet run across its seam one chain that wraps
+(``docs/decisions/cyclic-chains.md``). Material at rest is projected like the
+rest (``docs/decisions/bounded-line-projection.md``).
 """
 
 import numpy as np
 from numba import njit, prange
 
-from ..linalg.bounded_tridiagonal import WORK_ROWS, bounded_chain_forces
-from ..raster.neighbours import CLOSED, CORE, is_wet
+from ..linalg.bounded_tridiagonal import (
+    WORK_ROWS,
+    bounded_chain_forces,
+    bounded_cycle_forces,
+)
+from ..raster.neighbours import CLOSED, CORE, GHOST, is_wet
 from .earth_pressure import face_solid_pressure, normal_force_bounds, solid_pressure
 from .transverse_shear import shear_force_bound
 
@@ -61,16 +68,23 @@ def chain_views(scratch, n):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def chain_cell(direction, line, position):
+def chain_cell(direction, line, position, period):
     """(row, column) of ``position`` along grid line ``line`` (a row if
-    ``direction`` is 0, a column if 1)."""
+    ``direction`` is 0, a column if 1). On a looped line (``period`` > 0: its
+    ``period`` core cells are at positions ``1..period``) positions beyond the
+    seam wrap around (``docs/decisions/cyclic-chains.md``)."""
+    if period > 0:
+        if position > period:
+            position -= period
+        elif position < 1:
+            position += period
     return (line, position) if direction == 0 else (position, line)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
 def in_chain(kinds, thickness, dry_thickness, direction, line, position):
     """Whether the cell at ``position`` of grid line ``line`` is a wet core cell."""
-    r, c = chain_cell(direction, line, position)
+    r, c = chain_cell(direction, line, position, 0)
     return kinds[r, c] == CORE and is_wet(thickness[r, c], dry_thickness)
 
 
@@ -91,47 +105,57 @@ def next_chain(kinds, thickness, dry_thickness, direction, line, position, last)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def chain_strain(direction, line, start, n, velocity, strain):
-    """``u_j - u_{j-1}`` on the chain's faces ``0..n``; the outside is at rest."""
+def chain_strain(direction, line, start, n, velocity, strain, period=0, cyclic=False):
+    """``u_j - u_{j-1}`` on the chain's faces ``0..n``; the outside is at rest,
+    unless the chain is ``cyclic`` (face ``n`` is then face 0)."""
     for f in range(n + 1):
-        low_r, low_c = chain_cell(direction, line, start - 1 + f)
-        high_r, high_c = chain_cell(direction, line, start + f)
-        low = velocity[low_r, low_c] if f > 0 else 0.0
-        high = velocity[high_r, high_c] if f < n else 0.0
+        low_r, low_c = chain_cell(direction, line, start - 1 + f, period)
+        high_r, high_c = chain_cell(direction, line, start + f, period)
+        low = velocity[low_r, low_c] if f > 0 or cyclic else 0.0
+        high = velocity[high_r, high_c] if f < n or cyclic else 0.0
         strain[f] = high - low
 
 
 @njit(cache=True, error_model="numpy")
 def assemble_chain(
     direction, shear, line, start, stop, thickness, coefficients, kinds, materials,
-    cos_theta, velocity, memory, dt, spacing, scratch,
+    geometry, velocity, memory, dt, spacing, scratch, rough_walls, period=0,
+    cyclic=False,
 ):  # fmt: skip
     """Steps, bounds, the explicit part (applied to ``velocity``), strains and the
-    warm start of the chain ``start:stop`` in ``scratch``."""
+    warm start of the chain ``start:stop`` in ``scratch``. ``period`` > 0 on a
+    looped line (positions wrap, :func:`chain_cell`); a ``cyclic`` chain is the
+    whole looped line, whose face ``n`` is its face 0 (both between its last
+    and first cells).
+
+    A chain's end face against a closed node carries shear only if
+    ``rough_walls`` (``docs/decisions/free-slip-closed-walls.md``).
+    """
     # docs/decisions/named-state.md: arrays out of their containers once.
     g0, ratio = coefficients.normal_gravity, coefficients.pore_pressure_ratio
     k_active, k_passive, sin_phi_int = (
         materials.k_active, materials.k_passive, materials.sin_internal_friction
     )  # fmt: skip
+    cos_theta = geometry.cos_theta
     normal_force, shear_force, normal_active, shear_active = memory
     n = stop - start
     nf = n + 1
     step, strain, lower, upper, explicit, force, active = chain_views(scratch, n)
     for j in range(n):
-        r, c = chain_cell(direction, line, start + j)
+        r, c = chain_cell(direction, line, start + j, period)
         step[j] = dt / (thickness[r, c] * spacing)
     # Face f lies between chain cells f - 1 and f and is stored at the first.
     for f in range(nf):
         lower[f] = upper[f] = explicit[f] = 0.0
-        # Each face's P, k_act, k_pass, sin(phi_int), cos(theta): the mean of its
-        # two cells (P harmonic); a chain's end face only against a wall, with
-        # the inside cell's values.
-        ra, ca = chain_cell(direction, line, start - 1 + f)
-        rb, cb = chain_cell(direction, line, start + f)
-        if f == 0 or f == n:
+        # Each face's P, k_act, k_pass, sin(phi_int), cos(theta): the
+        # mean of its two cells (P harmonic); a chain's end face only against a
+        # wall, with the inside cell's values.
+        ra, ca = chain_cell(direction, line, start - 1 + f, period)
+        rb, cb = chain_cell(direction, line, start + f, period)
+        if (f == 0 or f == n) and not cyclic:
             rw, cw = (ra, ca) if f == 0 else (rb, cb)
             rc, cc = (rb, cb) if f == 0 else (ra, ca)
-            if kinds[rw, cw] != CLOSED:
+            if kinds[rw, cw] != CLOSED or (shear and not rough_walls):
                 continue
             pressure = solid_pressure(thickness[rc, cc], ratio[rc, cc], g0[rc, cc])
             k_act, k_pass = k_active[rc, cc], k_passive[rc, cc]
@@ -155,12 +179,12 @@ def assemble_chain(
                 pressure, k_act, k_pass
             )
     for j in range(n):
-        r, c = chain_cell(direction, line, start + j)
+        r, c = chain_cell(direction, line, start + j, period)
         velocity[r, c] += step[j] * (explicit[j] - explicit[j + 1])
-    chain_strain(direction, line, start, n, velocity, strain)
+    chain_strain(direction, line, start, n, velocity, strain, period, cyclic)
     # The last forces on these faces start the iteration.
     for f in range(nf):
-        low_r, low_c = chain_cell(direction, line, start - 1 + f)
+        low_r, low_c = chain_cell(direction, line, start - 1 + f, period)
         if shear:
             force[f] = shear_force[low_r, low_c]
             active[f] = shear_active[low_r, low_c]
@@ -170,17 +194,19 @@ def assemble_chain(
 
 
 @njit(cache=True, error_model="numpy")
-def apply_chain_forces(direction, shear, line, start, stop, velocity, memory, scratch):
+def apply_chain_forces(
+    direction, shear, line, start, stop, velocity, memory, scratch, period=0
+):
     """Apply the chain's forces in ``scratch`` to ``velocity`` and keep them, with
     their active set, in ``memory`` for the next projection."""
     normal_force, shear_force, normal_active, shear_active = memory
     n = stop - start
     step, _, _, _, explicit, force, active = chain_views(scratch, n)
     for j in range(n):
-        r, c = chain_cell(direction, line, start + j)
+        r, c = chain_cell(direction, line, start + j, period)
         velocity[r, c] += step[j] * (force[j] - force[j + 1])
     for f in range(n + 1):
-        r, c = chain_cell(direction, line, start - 1 + f)
+        r, c = chain_cell(direction, line, start - 1 + f, period)
         if shear:
             shear_force[r, c] = force[f]
             shear_active[r, c] = active[f]
@@ -192,25 +218,37 @@ def apply_chain_forces(direction, shear, line, start, stop, velocity, memory, sc
 @njit(cache=True, error_model="numpy")
 def _project_chain(
     direction, shear, line, start, stop, thickness, coefficients, kinds, materials,
-    cos_theta, velocity, memory, dt, spacing, scratch,
+    geometry, velocity, memory, dt, spacing, scratch, rough_walls, period, cyclic,
 ):  # fmt: skip
     """Assemble, solve and apply one chain; 1 if the solver did not settle."""
     assemble_chain(
         direction, shear, line, start, stop, thickness, coefficients, kinds,
-        materials, cos_theta, velocity, memory, dt, spacing, scratch,
+        materials, geometry, velocity, memory, dt, spacing, scratch, rough_walls,
+        period, cyclic,
     )  # fmt: skip
-    step, strain, lower, upper, _, force, active = chain_views(scratch, stop - start)
-    iterations = bounded_chain_forces(
-        step, strain, lower, upper, force, active, scratch[WORK:]
+    n = stop - start
+    step, strain, lower, upper, _, force, active = chain_views(scratch, n)
+    if cyclic:
+        iterations = bounded_cycle_forces(
+            step, strain[:n], lower[:n], upper[:n], force[:n], active[:n],
+            scratch[WORK:],
+        )  # fmt: skip
+        force[n] = force[0]
+        active[n] = active[0]
+    else:
+        iterations = bounded_chain_forces(
+            step, strain, lower, upper, force, active, scratch[WORK:]
+        )
+    apply_chain_forces(
+        direction, shear, line, start, stop, velocity, memory, scratch, period
     )
-    apply_chain_forces(direction, shear, line, start, stop, velocity, memory, scratch)
     return 1 if iterations < 0 else 0
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
 def internal_stress_pass(
-    direction, shear, thickness, coefficients, kinds, materials, cos_theta,
-    velocity, memory, dt, dry_thickness, spacing, region,
+    direction, shear, thickness, coefficients, kinds, materials, geometry,
+    velocity, memory, dt, dry_thickness, spacing, region, rough_walls,
 ):  # fmt: skip
     """Project one velocity component along the chains of one direction.
 
@@ -222,24 +260,63 @@ def internal_stress_pass(
     face's last forces and active sets to start the next projection).
     ``coefficients`` gives ``g_0`` and ``lambda`` (a
     :class:`~landlab_coulomb.state.CellCoefficients`), ``materials`` ``k_act``,
-    ``k_pass`` and ``sin(phi_int)``. ``velocity`` is updated in place on the
-    region's wet core cells.
+    ``k_pass`` and ``sin(phi_int)``, ``geometry`` the bed slopes and
+    ``cos(theta)`` (a :class:`~landlab_coulomb.state.BedGeometry`).
+    ``rough_walls``: whether closed nodes carry transverse shear. ``velocity``
+    is updated in place on the region's wet core cells.
 
     Returns the number of chains whose active-set iteration did not settle.
     """
     first_line, last_line, first, last = chain_lines(direction, region)
     unsettled = np.zeros(last_line - first_line, dtype=np.int64)
+    size = kinds.shape[1] if direction == 0 else kinds.shape[0]
     for line in prange(first_line, last_line):
         scratch = np.empty((SCRATCH_ROWS, last - first + 2))
-        position = first
-        while position < last:
+        position, stop = first, last
+        # A looped line (both ends looped ghosts, docs/decisions/cyclic-chains.md):
+        # all wet, one cyclic chain; a wet run across the seam, one chain that
+        # wraps; the runs in between as usual.
+        period = 0
+        low_r, low_c = chain_cell(direction, line, 0, 0)
+        high_r, high_c = chain_cell(direction, line, size - 1, 0)
+        if (
+            first == 0 and last == size and size > 3
+            and kinds[low_r, low_c] == GHOST and kinds[high_r, high_c] == GHOST
+        ):  # fmt: skip
+            period = size - 2
+            head = 1
+            while head <= period and in_chain(
+                kinds, thickness, dry_thickness, direction, line, head
+            ):
+                head += 1
+            if head > period:
+                unsettled[line - first_line] += _project_chain(
+                    direction, shear, line, 1, period + 1, thickness,
+                    coefficients, kinds, materials, geometry, velocity, memory,
+                    dt, spacing, scratch, rough_walls, period, True,
+                )  # fmt: skip
+                continue
+            tail = period
+            while tail >= 1 and in_chain(
+                kinds, thickness, dry_thickness, direction, line, tail
+            ):
+                tail -= 1
+            position, stop = 1, period + 1
+            if head > 1 and tail < period:
+                unsettled[line - first_line] += _project_chain(
+                    direction, shear, line, tail + 1, period + head, thickness,
+                    coefficients, kinds, materials, geometry, velocity, memory,
+                    dt, spacing, scratch, rough_walls, period, False,
+                )  # fmt: skip
+                position, stop = head, tail + 1
+        while position < stop:
             start, position = next_chain(
-                kinds, thickness, dry_thickness, direction, line, position, last
+                kinds, thickness, dry_thickness, direction, line, position, stop
             )
             if start < position:
                 unsettled[line - first_line] += _project_chain(
                     direction, shear, line, start, position, thickness,
-                    coefficients, kinds, materials, cos_theta, velocity, memory,
-                    dt, spacing, scratch,
+                    coefficients, kinds, materials, geometry, velocity, memory,
+                    dt, spacing, scratch, rough_walls, period, False,
                 )  # fmt: skip
     return unsettled.sum()

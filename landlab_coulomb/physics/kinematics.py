@@ -5,15 +5,14 @@ and the along-bed speed is ``|V| = sqrt(|u|^2 + (u . grad b)^2)``
 (``docs/theory.md``).
 """
 
-import math
-
+import numpy as np
 from numba import njit
 
 
 @njit(cache=True, inline="always", error_model="numpy")
 def along_bed_speed(u, v, slope_x, slope_y):
     """``|V|`` of the horizontal velocity ``(u, v)`` on a bed of gradient
-    ``(slope_x, slope_y)``.
+    ``(slope_x, slope_y)``; scalars, or arrays when called from Python.
 
     Examples
     --------
@@ -21,7 +20,7 @@ def along_bed_speed(u, v, slope_x, slope_y):
     5.0
     """
     vertical = u * slope_x + v * slope_y
-    return math.sqrt(u * u + v * v + vertical * vertical)
+    return np.sqrt(u * u + v * v + vertical * vertical)
 
 
 @njit(cache=True, inline="always", error_model="numpy")

@@ -1,16 +1,22 @@
 """Lateral viscous stresses of (39), ``v_f mu h lap(v)``, written along the bed.
 
-``G^-1 = I - cos^2(theta) grad(b) grad(b)^T`` is the inverse metric of the bed,
-so the operator ``G^-1 : grad grad u`` is exact on planes of any slope and
-azimuth (``docs/theory.md``); times ``v_f mu H / rho`` it is (39)'s ``v_f mu h
-lap(v)`` per unit horizontal area. Closed walls are no-slip, open boundaries and
-the flow margin free-slip. The term is explicit: it limits the step to
-:func:`stable_step`.
+``G^-1 = I - cos^2(theta) grad(b) grad(b)^T`` is the inverse metric of the bed.
+The term is the divergence of a depth-integrated viscous stress,
+``(v_f mu / rho) div(H G^-1 grad u)`` per unit horizontal area, applied to each
+horizontal velocity component: on a uniform layer it is ``H G^-1 : grad grad
+u``, exact on planes of any slope and azimuth (``docs/theory.md``). In finite
+volumes it is a sum of face fluxes ``nu H_face (G^-1 grad u) . n``
+(:func:`viscous_face_flux`), each computed from the same values by the two
+cells it separates, so it conserves momentum to round-off and, on a flat bed,
+only dissipates energy (``docs/decisions/lateral-viscosity-divergence.md``).
+Closed walls are no-slip, open boundaries and the flow margin free (no flux).
+The term is explicit: it limits the step to :func:`stable_step`.
 """
 
 from numba import njit
 
-from ..raster.neighbours import CLOSED, OPEN, flow_neighbour, is_wet
+from ..raster.bed_geometry import face_cross_metric, face_normal_metric
+from ..raster.neighbours import CLOSED, flow_neighbour, is_wet
 
 # Fraction of the explicit diffusion limit 1 / (2 nu (1/dx^2 + 1/dy^2)) used.
 _SAFETY = 0.9
@@ -39,68 +45,112 @@ def stable_step(viscosity, dx, dy):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _neighbour_velocity(u, thickness, kinds, rn, cn, own, dry_thickness):
-    """Velocity beside a cell: the mirror value at a closed wall (no-slip), the
-    cell's own at an open boundary and at the flow margin (free slip)."""
-    kind = kinds[rn, cn]
-    if kind == CLOSED:
-        return -own
-    if kind == OPEN or not is_wet(thickness[rn, cn], dry_thickness):
-        return own
-    return u[rn, cn]
+def _wet_flow(kinds, thickness, r, c, dry_thickness):
+    """Whether node ``(r, c)`` exists, holds flow and is wet."""
+    return flow_neighbour(kinds, r, c) and is_wet(thickness[r, c], dry_thickness)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def lateral_viscous_acceleration(
+def viscous_face_flux(
+    u, thickness, kinds, geometry, dry_thickness, direction, spacing,
+    cross_spacing, r, c, r_own, c_own,
+):  # fmt: skip
+    """``H_face (G^-1 grad u) . n`` (m3/s2 per unit viscosity) on the face
+    between ``(r, c)`` and its high neighbour along ``direction`` (0: x, the
+    face ``(r, c)|(r, c + 1)``; 1: y, ``(r, c)|(r + 1, c)``), for the wet cell
+    ``(r_own, c_own)``, one of the two.
+
+    Between two wet flow cells ``H_face`` and ``G^-1`` are the means of the two
+    cells', the normal derivative is the difference across the face, and the
+    tangential one (needed only where ``G^-1`` has an off-diagonal part) the
+    mean of the two cells' centred differences, when all four cells beside the
+    face are wet. The value does not depend on which cell asks: the two cells
+    receive equal and opposite momentum. At a closed wall (no-slip) the mirror
+    value ``-u`` with the own cell's ``H`` and ``G^-1``; at an open boundary or
+    a dry neighbour no flux.
+    """
+    dr, dc = (0, 1) if direction == 0 else (1, 0)
+    tr, tc = (1, 0) if direction == 0 else (0, 1)
+    rh, ch = r + dr, c + dc
+    own_low = r_own == r and c_own == c
+    ro, co = (rh, ch) if own_low else (r, c)  # the other cell
+    if not flow_neighbour(kinds, ro, co):
+        if kinds[ro, co] != CLOSED:
+            return 0.0
+        slope_n = (geometry.slope_x if direction == 0 else geometry.slope_y)[
+            r_own, c_own
+        ]
+        metric = face_normal_metric(slope_n, geometry.cos_theta[r_own, c_own])
+        gradient = -2.0 * u[r_own, c_own] / spacing
+        if not own_low:
+            gradient = -gradient
+        return thickness[r_own, c_own] * metric * gradient
+    if not is_wet(thickness[ro, co], dry_thickness):
+        return 0.0
+    slope_n = geometry.slope_x if direction == 0 else geometry.slope_y
+    slope_t = geometry.slope_y if direction == 0 else geometry.slope_x
+    cos_theta = geometry.cos_theta
+    metric = 0.5 * (
+        face_normal_metric(slope_n[r, c], cos_theta[r, c])
+        + face_normal_metric(slope_n[rh, ch], cos_theta[rh, ch])
+    )
+    cross = 0.5 * (
+        face_cross_metric(slope_n[r, c], slope_t[r, c], cos_theta[r, c])
+        + face_cross_metric(slope_n[rh, ch], slope_t[rh, ch], cos_theta[rh, ch])
+    )
+    flux = metric * (u[rh, ch] - u[r, c]) / spacing
+    if cross != 0.0:
+        if (
+            _wet_flow(kinds, thickness, r + tr, c + tc, dry_thickness)
+            and _wet_flow(kinds, thickness, r - tr, c - tc, dry_thickness)
+            and _wet_flow(kinds, thickness, rh + tr, ch + tc, dry_thickness)
+            and _wet_flow(kinds, thickness, rh - tr, ch - tc, dry_thickness)
+        ):
+            tangential = (
+                (u[r + tr, c + tc] - u[r - tr, c - tc])
+                + (u[rh + tr, ch + tc] - u[rh - tr, ch - tc])
+            ) / (4.0 * cross_spacing)
+            flux += cross * tangential
+    return 0.5 * (thickness[r, c] + thickness[rh, ch]) * flux
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def lateral_viscous_divergence(
     u, thickness, kinds, geometry, dry_thickness, dx, dy, r, c
 ):
-    """``G^-1 : grad grad u`` (1/(m s)) of one velocity component at a cell."""
-    own = u[r, c]
-    east = _neighbour_velocity(u, thickness, kinds, r, c + 1, own, dry_thickness)
-    west = _neighbour_velocity(u, thickness, kinds, r, c - 1, own, dry_thickness)
-    north = _neighbour_velocity(u, thickness, kinds, r + 1, c, own, dry_thickness)
-    south = _neighbour_velocity(u, thickness, kinds, r - 1, c, own, dry_thickness)
-    u_xx = (east - 2.0 * own + west) / (dx * dx)
-    u_yy = (north - 2.0 * own + south) / (dy * dy)
-    bx = geometry.slope_x[r, c]
-    by = geometry.slope_y[r, c]
-    c2 = geometry.cos_theta[r, c] ** 2
-    u_xy = 0.0
-    if bx * by != 0.0:
-        wet = True
-        for rn, cn in ((r + 1, c + 1), (r + 1, c - 1), (r - 1, c + 1), (r - 1, c - 1)):
-            if not flow_neighbour(kinds, rn, cn) or not is_wet(
-                thickness[rn, cn], dry_thickness
-            ):
-                wet = False
-        if wet:
-            u_xy = (
-                (u[r + 1, c + 1] - u[r + 1, c - 1])
-                - (u[r - 1, c + 1] - u[r - 1, c - 1])
-            ) / (4.0 * dx * dy)
-    return (
-        (1.0 - c2 * bx * bx) * u_xx
-        + (1.0 - c2 * by * by) * u_yy
-        - 2.0 * c2 * bx * by * u_xy
+    """``div(H G^-1 grad u)`` (1/s) of one velocity component at cell
+    ``(r, c)``: the sum of its four face fluxes (:func:`viscous_face_flux`)."""
+    east = viscous_face_flux(
+        u, thickness, kinds, geometry, dry_thickness, 0, dx, dy, r, c, r, c
     )
+    west = viscous_face_flux(
+        u, thickness, kinds, geometry, dry_thickness, 0, dx, dy, r, c - 1, r, c
+    )
+    north = viscous_face_flux(
+        u, thickness, kinds, geometry, dry_thickness, 1, dy, dx, r, c, r, c
+    )
+    south = viscous_face_flux(
+        u, thickness, kinds, geometry, dry_thickness, 1, dy, dx, r - 1, c, r, c
+    )
+    return (east - west) / dx + (north - south) / dy
 
 
 @njit(cache=True, inline="always", error_model="numpy")
 def lateral_viscous_force(state, kinds, geometry, parameters, r, c):
-    """``(v_f mu / rho) H G^-1 : grad grad u`` (m2/s2) on cell ``(r, c)``: the
+    """``(v_f mu / rho) div(H G^-1 grad u)`` (m2/s2) on cell ``(r, c)``: the
     lateral viscous force per unit area and density, both components; zero in
     a dry cell or without viscosity."""
     h = state.thickness[r, c]
     viscosity = parameters.viscosity
-    if not (viscosity > 0.0 and is_wet(h, parameters.dry_thickness)):
+    dry = parameters.dry_thickness
+    if not (viscosity > 0.0 and is_wet(h, dry)):
         return 0.0, 0.0
-    scale = viscosity * h
-    dry, dx, dy = parameters.dry_thickness, parameters.dx, parameters.dy
+    dx, dy = parameters.dx, parameters.dy
     return (
-        scale * lateral_viscous_acceleration(
+        viscosity * lateral_viscous_divergence(
             state.x_velocity, state.thickness, kinds, geometry, dry, dx, dy, r, c
         ),
-        scale * lateral_viscous_acceleration(
+        viscosity * lateral_viscous_divergence(
             state.y_velocity, state.thickness, kinds, geometry, dry, dx, dy, r, c
         ),
     )  # fmt: skip

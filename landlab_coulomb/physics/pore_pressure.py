@@ -27,8 +27,10 @@ derivation.
 
 import math
 
-from numba import njit
+import numpy as np
+from numba import njit, prange
 
+from ..raster.neighbours import CORE
 from .gravity import static_normal_stress
 
 # Where the erfc series (fast for large xi) hands over to the eigenfunction series
@@ -161,3 +163,34 @@ def aged(age, diffusivity, dt, bed_normal_thickness):
     0.5
     """
     return age + diffusivity * dt / (bed_normal_thickness * bed_normal_thickness)
+
+
+@njit(cache=True, error_model="numpy")
+def drained_fraction(ages, first_term):
+    """``p_bed / p_ref`` of (63) for an array of drainage ages.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> drained_fraction(np.array([0.0, 1.0 / 16.0]), False).round(4)
+    array([1.    , 0.9906])
+    """
+    out = np.empty(ages.shape)
+    for i in range(ages.size):
+        out[i] = ratio_at_age(ages[i], first_term)
+    return out
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def drain_at_rest(state, kinds, cos_theta, diffusivity, dt, region):
+    """Advance the drainage age of every wet core cell of a deposit at rest by
+    ``dt`` in one step: (63) is exact in time, and a deposit at rest stays at
+    rest while its pore pressure falls."""
+    thickness = state.thickness
+    age = state.scalars[1]
+    r0, r1, c0, c1 = region
+    for r in prange(r0, r1):
+        for c in range(c0, c1):
+            h = thickness[r, c]
+            if kinds[r, c] == CORE and h > 0.0:
+                age[r, c] = aged(age[r, c], diffusivity, dt, cos_theta[r, c] * h)

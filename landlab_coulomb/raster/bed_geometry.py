@@ -45,6 +45,33 @@ def cos_slope(slope_x, slope_y):
     return 1.0 / math.sqrt(1.0 + (slope_x * slope_x + slope_y * slope_y))
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def face_normal_metric(slope_normal, cos_theta):
+    """``n^T G^-1 n = 1 - cos^2(theta) (n . grad b)^2``: the inverse bed metric
+    ``G^-1 = I - cos^2(theta) grad(b) grad(b)^T`` in a face's normal direction
+    ``n`` (``slope_normal = n . grad b``).
+
+    Examples
+    --------
+    >>> round(face_normal_metric(3.0**-0.5, 0.75**0.5), 12)  # 30 degree fall line
+    0.75
+    """
+    return 1.0 - cos_theta * cos_theta * slope_normal * slope_normal
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def face_cross_metric(slope_normal, slope_tangent, cos_theta):
+    """``t^T G^-1 n = -cos^2(theta) (n . grad b)(t . grad b)``: the inverse bed
+    metric between a face's normal ``n`` and its tangent ``t``.
+
+    Examples
+    --------
+    >>> round(face_cross_metric(0.5, 0.5, 0.8), 12)
+    -0.16
+    """
+    return -cos_theta * cos_theta * slope_normal * slope_tangent
+
+
 @njit(cache=True, parallel=True, error_model="numpy")
 def bed_geometry(bed, kinds, dx, dy, region, geometry):
     """Bed gradient, Hessian and ``cos(theta)`` on the region's nodes.

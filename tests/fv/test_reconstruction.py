@@ -128,10 +128,12 @@ def test_prepare_stage_plane_exact():
     g0 = G / (1.0 + bx * (bx + hx) + by * (by + hy))
     np.testing.assert_allclose(co.normal_gravity[inner], g0, rtol=1e-14)
     np.testing.assert_allclose(co.friction_coefficient[inner], 0.75 * 0.6, rtol=1e-15)
-    # Beside an open node the one-sided difference is zero, so minmod gives 0.
-    assert (sl.thickness[0][:, 1] == 0.0).all() and (
-        sl.free_surface[1][1, :] == 0.0
-    ).all()
+    # Beside an open node the outflow ghost has the cell's thickness, so the
+    # thickness slope is 0; its bed continues the plane, so the free-surface
+    # slope is minmod((b_y + h_y) dy, b_y dy) = (b_y + h_y) dy here (it was 0,
+    # which trapped mass at open edges: docs/decisions/open-edges.md).
+    assert (sl.thickness[0][:, 1] == 0.0).all()
+    np.testing.assert_allclose(sl.free_surface[1][1, 2:-2], (by + hy) * dy, atol=1e-14)
     # Open perimeter nodes: zero slopes, g_0 = g, no friction.
     assert (co.normal_gravity[0, :] == G).all() and (
         co.friction_coefficient[0, :] == 0.0

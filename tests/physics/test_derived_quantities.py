@@ -308,3 +308,26 @@ def test_is_wet():
     assert not is_wet(1e-6, 1e-6)
     assert not is_wet(0.0, 1e-6)
     assert is_wet(1e-300, 0.0)
+
+
+# -- the inverse bed metric in a face's directions ------------------------------
+
+
+def test_face_normal_metric():
+    """n^T G^-1 n with G^-1 = I - cos^2 grad(b) grad(b)^T on a 30 degree plane at
+    azimuth 40: independently, G^-1 = inv(I + grad(b) grad(b)^T); along the fall
+    line it is cos^2 = 3/4, across it 1."""
+    from landlab_coulomb.raster.bed_geometry import (
+        face_cross_metric,
+        face_normal_metric,
+    )
+
+    grad = np.array([SLOPE_X, SLOPE_Y])
+    inverse = np.linalg.inv(np.eye(2) + np.outer(grad, grad))
+    assert face_normal_metric(SLOPE_X, COS30) == pytest.approx(inverse[0, 0], rel=1e-14)
+    assert face_normal_metric(SLOPE_Y, COS30) == pytest.approx(inverse[1, 1], rel=1e-14)
+    assert face_cross_metric(SLOPE_X, SLOPE_Y, COS30) == pytest.approx(
+        inverse[0, 1], rel=1e-14
+    )
+    assert face_normal_metric(TAN30, COS30) == pytest.approx(0.75, rel=1e-15)
+    assert face_normal_metric(0.0, COS30) == 1.0

@@ -9,7 +9,13 @@ from explicit_switch import explicit_switch_pass
 from landlab_coulomb.parameters import Materials
 from landlab_coulomb.physics.internal_stress import internal_stress_pass
 from landlab_coulomb.raster.neighbours import CLOSED, CORE
-from landlab_coulomb.state import CellCoefficients, StressMemory
+from landlab_coulomb.state import BedGeometry, CellCoefficients, StressMemory
+
+
+def _flat(shape, cos_theta):
+    """A bed geometry with the given cos(theta) and no slopes (metric 1)."""
+    zero = np.zeros(shape)
+    return BedGeometry(zero, zero, zero, zero, zero, np.full(shape, cos_theta))
 
 
 def _strip(h, u, v=None, walls=(False, False)):
@@ -54,12 +60,12 @@ def _pass(direction, shear, kinds, thickness, velocity, start=None,
     if explicit_switch:
         return explicit_switch_pass(
             direction, thickness, coefficients, kinds, materials,
-            np.full(shape, cos_theta), velocity, start, memory, dt, 1e-6, 1.0,
+            _flat(shape, cos_theta), velocity, start, memory, dt, 1e-6, 1.0,
             region,
         ), normal  # fmt: skip
     return internal_stress_pass(
         direction, shear, thickness, coefficients, kinds, materials,
-        np.full(shape, cos_theta), velocity, memory, dt, 1e-6, 1.0, region,
+        _flat(shape, cos_theta), velocity, memory, dt, 1e-6, 1.0, region, True,
     ), normal  # fmt: skip
 
 
@@ -165,8 +171,8 @@ def test_all_four_passes_conserve_momentum_on_a_grid(seed):
             velocity = (u, v)[component]
             unsettled = internal_stress_pass(
                 direction, shear, h, coefficients, kinds, materials,
-                np.full(shape, 0.9), velocity, memory[direction], 0.05, 1e-6, 1.0,
-                region,
+                _flat(shape, 0.9), velocity, memory[direction], 0.05, 1e-6, 1.0,
+                region, True,
             )  # fmt: skip
             assert unsettled == 0
     scale = (h * (np.abs(start[0]) + np.abs(start[1]))).sum()

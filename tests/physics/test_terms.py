@@ -38,14 +38,19 @@ def _parameters(viscosity=0.0, curvature=False, dry=1e-6, dx=1.0, dy=2.0):
 
 @pytest.mark.parametrize("order", [1, 2])
 def test_bed_slope_force(order):
-    """-g_0 H grad(b), with H after the fluxes at order 2 and only its change at
+    """-g_0 H grad(b), with the stage's input H in a wet cell at order 2 (the
+    after-flux H in a cell wetted during the stage) and only the change of H at
     order 1 (the rest of the bed force is in the fluxes)."""
     g0, h_in, h_after, bx, by = 9.0, 2.0, 2.5, -0.5, 0.25
-    fx, fy = bed_slope_force(order, g0, h_in, h_after, bx, by)
-    weight = h_after if order == 2 else h_after - h_in
+    fx, fy = bed_slope_force(order, g0, h_in, h_after, bx, by, 1e-6)
+    weight = h_in if order == 2 else h_after - h_in
     assert fx == pytest.approx(-g0 * weight * bx, rel=1e-15)
     assert fy == pytest.approx(-g0 * weight * by, rel=1e-15)
     assert fx > 0.0 > fy  # downhill is +x and -y here
+    # A cell wetted during the stage: the arriving mass.
+    fx, _ = bed_slope_force(order, g0, 1e-7, h_after, bx, by, 1e-6)
+    weight = h_after if order == 2 else h_after - 1e-7
+    assert fx == pytest.approx(-g0 * weight * bx, rel=1e-15)
 
 
 def test_reconstructed_bed_slope_and_tilt():

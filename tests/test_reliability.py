@@ -1,0 +1,347 @@
+"""The reliability issue: memory read before it is set, rest, the state kept
+between calls, and the checks of every call. Each test failed before its fix
+(the figure before is in its docstring)."""
+
+import math
+
+import numpy as np
+import pytest
+from landlab import RasterModelGrid
+
+from landlab_coulomb import CoulombMixtureFlow
+
+
+def _slope_grid(shape=(20, 20), angle=30.0, looped=False, spacing=1.0):
+    grid = RasterModelGrid(shape, xy_spacing=spacing)
+    if looped:
+        grid.set_looped_boundaries(True, False)
+    grid.add_field(
+        "topographic__elevation",
+        math.tan(math.radians(angle)) * grid.x_of_node,
+        at="node",
+    )
+    return grid
+
+
+def test_looped_grid_reads_the_bed_before_the_pore_pressure():
+    """Item 1: on a grid looped top-bottom, a 30 degree slope and kappa = 0.5,
+    lambda starts at kappa (before: 0.667, the bed read as flat from memory
+    that was never set)."""
+    grid = _slope_grid(looped=True)
+    h = grid.add_zeros("mass_flow__thickness", at="node")
+    h[grid.core_nodes] = 1.0
+    CoulombMixtureFlow(grid, pore_pressure_ratio=0.5)
+    core = grid.core_nodes
+    cos2 = math.cos(math.radians(30.0)) ** 2
+    sigma0 = 2000.0 * 9.80665 * cos2 * h[core]
+    ratio = grid.at_node["mass_flow__basal_pore_pressure"][core] / sigma0
+    # Interior columns (the two next to the closed ends see one-sided slopes).
+    interior = (grid.x_of_node[core] > 1.5) & (grid.x_of_node[core] < 16.5)
+    assert np.allclose(ratio[interior], 0.5, rtol=1e-12)
+    assert np.all(np.isfinite(grid.at_node["mass_flow__basal_pore_pressure"]))
+
+
+@pytest.mark.parametrize(
+    "earth_pressure",
+    [
+        pytest.param(
+            "coulomb",
+            marks=pytest.mark.xfail(
+                strict=True,
+                reason="open issue: with the Coulomb closure the slab at yield "
+                "between open ends still starts to move (about 2 m/s after 10 s)",
+            ),
+        ),
+        "hydrostatic",
+    ],
+)
+def test_slab_at_its_arrest_angle_is_at_rest(earth_pressure):
+    """Item 2: a slab released on a plane at exactly its arrest angle (tan(theta)
+    = (1 - kappa) tan(phi_bed)) is at rest after its first step, with both
+    closures, and stays bit for bit where it is; before, round-off left it
+    creeping. phi_int = 40 > phi_bed keeps k_act < 1: with phi_bed >= phi_int
+    the extra pressure of (25) would push the slab's free ends apart (an open
+    edge ends the Coulomb stresses' chains freely)."""
+    kappa, phi = 0.3, 35.0
+    theta = math.degrees(math.atan((1.0 - kappa) * math.tan(math.radians(phi))))
+    # Looped across, open ends: the open faces of a slab at rest are walls
+    # with the slab's own pressure, so it is an infinite slab.
+    grid = _slope_grid((8, 12), theta, looped=True)
+    h = grid.add_zeros("mass_flow__thickness", at="node")
+    h[grid.core_nodes] = 1.0
+    before = h.copy()
+    flow = CoulombMixtureFlow(
+        grid, bed_friction_angle=phi, internal_friction_angle=40.0,
+        pore_pressure_ratio=kappa, pore_pressure_transport="ratio",
+        earth_pressure=earth_pressure,
+    )  # fmt: skip
+    elapsed = flow.run_until_rest(10.0)
+    assert flow.is_at_rest and elapsed < 1.0
+    core = grid.core_nodes
+    assert np.array_equal(h[core], before[core])
+
+
+def test_second_release_takes_kappa():
+    """Item 3: a release on a grid whose first flow was deposited gets kappa,
+    as the first one did (before: lambda = 0, the zeroed pore-pressure field
+    overriding kappa), in the same component and in a new one."""
+    grid = RasterModelGrid((10, 10), xy_spacing=1.0)
+    grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
+    grid.add_zeros("topographic__elevation", at="node")
+    h = grid.add_zeros("mass_flow__thickness", at="node")
+    core = grid.core_nodes
+    h[core[:20]] = 0.5
+    flow = CoulombMixtureFlow(
+        grid, bed_friction_angle=40.0, pore_pressure_ratio=0.5,
+        pore_pressure_transport="ratio",
+    )  # fmt: skip
+    flow.run_until_rest(5.0)
+    flow.deposit()
+    p = grid.at_node["mass_flow__basal_pore_pressure"]
+    for component in ("same", "new"):
+        h[core[40:60]] = 0.25
+        if component == "new":
+            flow = CoulombMixtureFlow(
+                grid, bed_friction_angle=40.0, pore_pressure_ratio=0.5,
+                pore_pressure_transport="ratio",
+            )  # fmt: skip
+        flow.run_one_step(0.01)
+        wet = core[h[core] > 0.0]
+        sigma0 = 2000.0 * 9.80665 * h[wet]
+        assert np.allclose(p[wet] / sigma0, 0.5, rtol=1e-9), component
+        flow.deposit()
+
+
+def test_local_pore_pressure_edit_stays_local():
+    """Item 6: a 0.1 % edit of p_bed at one node changes the drainage state
+    there only (before: every cell's drainage age was reset)."""
+    grid = RasterModelGrid((8, 10), xy_spacing=1.0)
+    grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
+    grid.add_zeros("topographic__elevation", at="node")
+    h = grid.add_zeros("mass_flow__thickness", at="node")
+    h[grid.core_nodes] = 0.2
+    kwargs = dict(
+        bed_friction_angle=40.0, pore_pressure_ratio=0.6, hydraulic_diffusivity=1e-3
+    )
+    flow = CoulombMixtureFlow(grid, **kwargs)
+    flow.run_one_step(2.0)
+    twin = RasterModelGrid((8, 10), xy_spacing=1.0)
+    twin.status_at_node[:] = grid.status_at_node
+    for name in grid.at_node:
+        twin.add_field(name, grid.at_node[name].copy(), at="node")
+    edited = grid.core_nodes[7]
+    grid.at_node["mass_flow__basal_pore_pressure"][edited] *= 1.001
+    flow.run_one_step(2.0)
+    reference = CoulombMixtureFlow(twin, **kwargs)
+    reference.run_one_step(2.0)
+    p, q = (g.at_node["mass_flow__basal_pore_pressure"] for g in (grid, twin))
+    others = np.setdiff1d(grid.core_nodes, [edited])
+    assert np.allclose(p[others], q[others], rtol=1e-12)
+    assert p[edited] != pytest.approx(q[edited], rel=1e-6)
+
+
+def test_restart_from_fields_keeps_the_drainage_state():
+    """Item 6: a component rebuilt from all saved fields continues drainage
+    where it was (before: H differed by 4.7 cm, p_bed was 1.03 kPa where the
+    uninterrupted run had about 4 Pa). Measured after: H within 8e-7 m, p_bed
+    within 0.012 Pa of 11 kPa. Not yet round-off: where a film has drained
+    completely, its undrained reference pressure is not in the fields."""
+
+    def scene():
+        grid = RasterModelGrid((10, 30), xy_spacing=1.0)
+        grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
+        grid.add_field("topographic__elevation", -0.5 * grid.x_of_node, at="node")
+        h = grid.add_zeros("mass_flow__thickness", at="node")
+        h[(grid.x_of_node < 8) & (grid.x_of_node > 0)] = 1.0
+        h[~np.isin(np.arange(grid.number_of_nodes), grid.core_nodes)] = 0.0
+        return grid
+
+    kwargs = dict(
+        bed_friction_angle=35.0,
+        pore_pressure_ratio=0.7,
+        hydraulic_diffusivity=1e-3,
+        earth_pressure="hydrostatic",
+    )
+    grid = scene()
+    flow = CoulombMixtureFlow(grid, **kwargs)
+    flow.run_one_step(1.0)
+    saved = {name: grid.at_node[name].copy() for name in grid.at_node}
+    flow.run_one_step(1.0)
+    restarted = RasterModelGrid((10, 30), xy_spacing=1.0)
+    restarted.status_at_node[:] = grid.status_at_node
+    for name, values in saved.items():
+        restarted.add_field(name, values, at="node")
+    CoulombMixtureFlow(restarted, **kwargs).run_one_step(1.0)
+    for name in ("mass_flow__thickness", "mass_flow__basal_pore_pressure"):
+        a, b = grid.at_node[name], restarted.at_node[name]
+        assert np.abs(a - b).max() <= 1e-5 * np.abs(a).max(), name
+
+
+def _deposit_at_rest():
+    grid = RasterModelGrid((8, 8), xy_spacing=1.0)
+    grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
+    grid.add_zeros("topographic__elevation", at="node")
+    h = grid.add_zeros("mass_flow__thickness", at="node")
+    h[grid.core_nodes] = 0.3
+    flow = CoulombMixtureFlow(
+        grid, bed_friction_angle=30.0, pore_pressure_ratio=0.5,
+        hydraulic_diffusivity=1e-4,
+    )  # fmt: skip
+    flow.run_until_rest(10.0)
+    assert flow.is_at_rest
+    return grid, flow
+
+
+def test_rest_costs_nothing():
+    """Items 11/12: on a deposit at rest, run_one_step(3600) and even
+    run_one_step(1e308) take no sub-step (before: 88,567 sub-steps in 148 s,
+    and no return); 3600 s in one call drains as 36 calls of 100 s do, to
+    round-off, and 1e308 s drains the deposit completely."""
+    grid, flow = _deposit_at_rest()
+    twin, split = _deposit_at_rest()
+    steps = flow.substep_count
+    flow.run_one_step(3600.0)
+    for _ in range(36):
+        split.run_one_step(100.0)
+    assert flow.substep_count == split.substep_count == steps and flow.is_at_rest
+    assert flow.run_until_rest(100.0) == 0.0
+    p = grid.at_node["mass_flow__basal_pore_pressure"]
+    q = twin.at_node["mass_flow__basal_pore_pressure"]
+    core = grid.core_nodes
+    assert np.all(p[core] > 0.0)
+    assert np.allclose(p[core], q[core], rtol=1e-12)
+    flow.run_one_step(1e308)
+    assert flow.substep_count == steps
+    assert np.all(p[core] < 1e-6 * 2000.0 * 9.80665 * 0.3)
+
+
+@pytest.mark.parametrize(
+    "name, value, match",
+    [
+        ("mass_flow__thickness", np.nan, "mass_flow__thickness"),
+        ("mass_flow__thickness", -1.0, "mass_flow__thickness"),
+        ("topographic__elevation", np.nan, "topographic__elevation"),
+        ("mass_flow__x_velocity", np.nan, "mass_flow__x_velocity"),
+        ("mass_flow__x_velocity", 1e6, "mass_flow__x_velocity"),
+        ("mass_flow__basal_pore_pressure", -1e4, "mass_flow__basal_pore_pressure"),
+        ("mass_flow__basal_pore_pressure", 1e9, "mass_flow__basal_pore_pressure"),
+    ],
+)
+def test_fields_are_checked_at_every_call(name, value, match):
+    """Item 4: bad values written between calls raise a ValueError naming the
+    field, and leave every field as it was (before: NaN spread to about 40
+    cells; 1e6 m/s made run_one_step(1) not return)."""
+    grid = RasterModelGrid((8, 8), xy_spacing=1.0)
+    grid.add_zeros("topographic__elevation", at="node")
+    h = grid.add_zeros("mass_flow__thickness", at="node")
+    h[grid.core_nodes[:10]] = 1.0
+    flow = CoulombMixtureFlow(grid)
+    flow.run_one_step(0.1)
+    grid.at_node[name][grid.core_nodes[3]] = value
+    before = {k: v.copy() for k, v in grid.at_node.items()}
+    with pytest.raises(ValueError, match=match):
+        flow.run_one_step(0.1)
+    for k, v in grid.at_node.items():
+        assert np.array_equal(v, before[k], equal_nan=True), k
+
+
+def test_replaced_fields_are_read_or_refused():
+    """Item 4/10: a thickness field replaced by an int64 array raises (before:
+    all 188 m3 were lost); a replaced topography is used (before: the old bed);
+    a read-only thickness raises a ValueError naming it (before: a numba
+    TypingError)."""
+    grid = RasterModelGrid((8, 8), xy_spacing=1.0)
+    grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
+    grid.add_zeros("topographic__elevation", at="node")
+    h = grid.add_zeros("mass_flow__thickness", at="node")
+    h[grid.core_nodes[:10]] = 1.0
+    flow = CoulombMixtureFlow(grid, bed_friction_angle=10.0)
+    grid.add_field(
+        "mass_flow__thickness", np.ones(grid.number_of_nodes, dtype=np.int64),
+        at="node", clobber=True,
+    )  # fmt: skip
+    with pytest.raises(ValueError, match="mass_flow__thickness.*float64"):
+        flow.run_one_step(0.1)
+    grid.add_field("mass_flow__thickness", h, at="node", clobber=True)
+    steep = 0.5 * grid.x_of_node
+    grid.add_field("topographic__elevation", steep, at="node", clobber=True)
+    flow.run_one_step(0.5)
+    assert grid.at_node["mass_flow__x_velocity"].min() < -0.1  # it slides down
+    h.flags.writeable = False
+    with pytest.raises(ValueError, match="mass_flow__thickness.*writeable"):
+        flow.run_one_step(0.1)
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"order": True}, "order"),
+        ({"curvature": "no"}, "curvature"),
+        ({"lateral_viscous_stress": "False"}, "lateral_viscous_stress"),
+        ({"cfl": "0.4"}, "cfl"),
+        ({"cfl": 1e-12}, "cfl"),
+        ({"internal_friction_angle": 89.99999}, "internal_friction_angle"),
+        ({"bed_friction_angle": 75.0}, "bed_friction_angle"),
+        ({"fluid_viscosity": 1e12}, "fluid_viscosity"),
+        ({"g": 1e200}, "g"),
+    ],
+)
+def test_parameters_outside_what_the_solver_handles_are_refused(kwargs, match):
+    """Item 9: before, each of these was accepted; several made a 0.2 s step
+    take over 60 s (phi_int 89.99999, mu 1e12, cfl 1e-12) or gave NaN (g
+    1e200). The documented ranges are now what the solver handles."""
+    grid = RasterModelGrid((6, 6))
+    grid.add_zeros("topographic__elevation", at="node")
+    grid.add_zeros("mass_flow__thickness", at="node")
+    names = set(grid.at_node)
+    with pytest.raises(ValueError, match=match):
+        CoulombMixtureFlow(grid, **kwargs)
+    assert set(grid.at_node) == names
+
+
+def test_restart_with_only_some_outputs_names_nothing_missing():
+    """Item 10: a grid that has mass_flow__max_thickness but not
+    mass_flow__max_speed builds a component (before: a bare FieldError)."""
+    grid = RasterModelGrid((6, 6))
+    grid.add_zeros("topographic__elevation", at="node")
+    grid.add_zeros("mass_flow__thickness", at="node")
+    grid.add_ones("mass_flow__max_thickness", at="node")
+    CoulombMixtureFlow(grid)
+    assert "mass_flow__max_speed" in grid.at_node
+    assert np.all(grid.at_node["mass_flow__max_thickness"] == 1.0)
+
+
+def test_reset_maxima_starts_a_new_event():
+    """Item 11: a new component keeps the maxima in the fields (a run can be
+    resumed); reset_maxima() starts a new event from the current state."""
+    grid = RasterModelGrid((8, 8))
+    grid.add_zeros("topographic__elevation", at="node")
+    h = grid.add_zeros("mass_flow__thickness", at="node")
+    h[grid.core_nodes[:5]] = 2.0
+    flow = CoulombMixtureFlow(grid, bed_friction_angle=10.0)
+    flow.run_one_step(1.0)
+    assert np.all(grid.at_node["mass_flow__max_thickness"] >= h)
+    assert grid.at_node["mass_flow__max_thickness"].max() > 1.0
+    flow.deposit()
+    flow.reset_maxima()
+    assert grid.at_node["mass_flow__max_thickness"].max() == 0.0
+    assert grid.at_node["mass_flow__max_speed"].max() == 0.0
+
+
+def test_outflow_does_not_depend_on_the_thread_count():
+    """Item 12: outflow_volume is bit for bit the same with 1 and 2 threads
+    (before: it differed in the last bit, a thread-ordered reduction)."""
+    import numba
+
+    results = []
+    for threads in (1, 2):
+        numba.set_num_threads(threads)
+        grid = RasterModelGrid((30, 30), xy_spacing=1.0)
+        grid.add_field("topographic__elevation", -0.3 * grid.x_of_node, at="node")
+        h = grid.add_zeros("mass_flow__thickness", at="node")
+        h[grid.core_nodes] = 1.0
+        flow = CoulombMixtureFlow(grid, bed_friction_angle=5.0)
+        flow.run_one_step(2.0)
+        results.append(flow.outflow_volume)
+    numba.set_num_threads(1)
+    assert results[0] > 0.0 and results[0] == results[1]

@@ -1,0 +1,76 @@
+"""Steep terrain (the steep-terrain issue): free-slip closed walls.
+
+The cap (L0 = 50 m, H0 = 5 m bed-normal, released from rest) is measured by
+its mass moments: L from the second moment (L^2 = 5 x variance), the centroid
+from the first, at 8 s.
+"""
+
+import numpy as np
+import pytest
+from landlab import RasterModelGrid
+
+from landlab_coulomb import CoulombMixtureFlow
+
+L0, H0, T_END = 50.0, 5.0, 8.0
+
+
+def _moments(thickness, xi):
+    centroid = (thickness * xi).sum() / thickness.sum()
+    variance = (thickness * (xi - centroid) ** 2).sum() / thickness.sum()
+    return float(np.sqrt(5.0 * variance)), float(centroid)
+
+
+def cap_on_strip(zeta, delta, phi_int, closure, edges="looped", spacing=1.0, **kw):
+    """The cap on a one-row strip along the fall line (azimuth 0), uniform
+    across: looped across (``edges="looped"``) or between closed edges
+    (``"closed"``). Returns ``(L, centroid)`` at 8 s, slope-parallel (m)."""
+    th = np.radians(zeta)
+    cos_t = np.cos(th)
+    travel = 0.5 * 9.80665 * np.sin(th) * T_END**2
+    n_up, n_dn = int(80 / spacing), int((travel + 150.0) / spacing)
+    ncols = n_up + n_dn
+    grid = RasterModelGrid((3, ncols), xy_spacing=spacing * cos_t)
+    if edges == "looped":
+        grid.set_looped_boundaries(True, False)
+        for edge in (grid.nodes_at_left_edge, grid.nodes_at_right_edge):
+            grid.status_at_node[edge] = grid.BC_NODE_IS_CLOSED
+    else:
+        grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
+    xi = np.tile((np.arange(ncols) - n_up + 0.5) * spacing, 3)
+    grid.add_field("topographic__elevation", -xi * np.sin(th), at="node")
+    normal = H0 * np.maximum(1.0 - (xi / L0) ** 2, 0.0)
+    grid.add_field("mass_flow__thickness", normal / cos_t, at="node")
+    flow = CoulombMixtureFlow(
+        grid,
+        bed_friction_angle=delta,
+        internal_friction_angle=phi_int,
+        earth_pressure=closure,
+        **kw,
+    )
+    flow.run_one_step(T_END)
+    assert flow.unsettled_projection_count == 0
+    core = grid.core_nodes
+    return _moments(grid.at_node["mass_flow__thickness"][core], xi[core])
+
+
+def test_closed_strip_moves_like_a_looped_strip():
+    """Item 4: closed nodes are free-slip walls for the transverse shear by
+    default, so the 20/12 deg cap (phi_int = 30) in a one-row strip between
+    closed edges moves as in the looped strip; ``closed_boundaries="rough"``
+    keeps the rough walls, which hold it (before: the closed strip was
+    frozen by wall shear)."""
+    looped = cap_on_strip(20.0, 12.0, 30.0, "coulomb")
+    closed = cap_on_strip(20.0, 12.0, 30.0, "coulomb", edges="closed")
+    np.testing.assert_allclose(closed, looped, rtol=1e-3)
+    _, rough = cap_on_strip(
+        20.0, 12.0, 30.0, "coulomb", edges="closed", closed_boundaries="rough"
+    )
+    assert rough < 0.1 * looped[1]
+
+
+def test_closed_boundaries_is_validated():
+    grid = RasterModelGrid((3, 4))
+    grid.add_zeros("topographic__elevation", at="node")
+    grid.add_zeros("mass_flow__thickness", at="node")
+    with pytest.raises(ValueError, match="closed_boundaries"):
+        CoulombMixtureFlow(grid, closed_boundaries="sticky")
