@@ -25,7 +25,6 @@ from .parameters import (
 from .physics.basal_drag import drag_coefficient
 from .physics.basal_rheology import COULOMB
 from .physics.gravity import static_normal_stress
-from .physics.kinematics import along_bed_speed
 from .physics.lateral_viscosity import kinematic_viscosity
 from .physics.pore_pressure import drained_fraction
 from .raster.neighbours import CLOSED, CORE, node_kinds
@@ -546,22 +545,10 @@ class CoulombMixtureFlow(Component):
         can be resumed from saved fields; call this to start a new event.
         """
         self._sync_from_fields()
-        maxima = self._stepper.maxima
-        thickness, speed = self._current_state_maxima()
-        maxima.thickness[:] = thickness
-        maxima.speed[:] = speed
-
-    def _current_state_maxima(self):
-        """Thickness and along-bed speed of the current state on core nodes."""
-        stepper = self._stepper
+        for maximum in self._stepper.maxima:
+            maximum[:] = 0.0
         nrows, ncols = self._shape
-        stepper.update_geometry((0, nrows, 0, ncols))
-        geometry = stepper.geometry
-        speed = along_bed_speed(
-            stepper.x_velocity, stepper.y_velocity, geometry.slope_x, geometry.slope_y
-        )
-        core = self._kinds == CORE
-        return np.where(core, stepper.thickness, 0.0), np.where(core, speed, 0.0)
+        self._stepper.record_maxima((0, nrows, 0, ncols))
 
     # -- fields -----------------------------------------------------------------
 

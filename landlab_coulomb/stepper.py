@@ -226,11 +226,9 @@ class SSPRK2Stepper:
                 a1 * dt, state_in, state_out, self.stage_coefficients, self.kinds,
                 self.materials, self.geometry, self.stress_memory, p, region,
             )  # fmt: skip
-        # With drag, the maxima are taken after the drag step.
-        maxima = last and p.drag_coefficient == 0.0
         rate, moving = backend.basal_update(
-            a1 * dt, maxima, state_in, state_out, self.kinds, self.geometry,
-            self.stage_coefficients, self.materials, p, region, self.maxima,
+            a1 * dt, state_in, state_out, self.kinds, self.geometry,
+            self.stage_coefficients, self.materials, p, region,
         )  # fmt: skip
         self.copy_to_ghosts(*state_out)
         return rate, moved + moving, clipped, outflow
@@ -271,14 +269,22 @@ class SSPRK2Stepper:
         if drag:
             self.backend.basal_drag(
                 state0, *self.start_velocity, self.geometry, self.kinds,
-                self.parameters, dt, region, self.maxima,
+                self.parameters, dt, region,
             )  # fmt: skip
             self.copy_to_ghosts(self.x_velocity, self.y_velocity)
+        self.record_maxima(region)
         self.substeps += 1
         self.outflow += 0.5 * dt * (out1 + out2)
         self.pore_pressure_clips += int(clipped1 + clipped2)
         self.find_wet_box(region)
         return dt, moved
+
+    def record_maxima(self, region):
+        """Raise the running maxima with the state at the end of a step."""
+        p = self.parameters
+        self.backend.record_maxima(
+            self.state, self.bed, self.kinds, p.dx, p.dy, region, self.maxima
+        )
 
     def drain_at_rest(self, region, duration):
         """Drain a deposit at rest for ``duration`` seconds in one step."""

@@ -345,3 +345,51 @@ def test_outflow_does_not_depend_on_the_thread_count():
         results.append(flow.outflow_volume)
     numba.set_num_threads(1)
     assert results[0] > 0.0 and results[0] == results[1]
+
+
+def test_max_speed_on_a_cliff_stays_under_the_speed_bound():
+    """Item 7: a 30 m cliff on 0.25 m cells, 10 m of material on its top.
+    mass_flow__max_speed uses the limited bed slope: before, the centred
+    difference across the cliff read 78.5 m/s where free fall from the top of
+    the mass gives 28 m/s. Checked against the bound sqrt(2 g d_eta) +
+    2 sqrt(g H_max), d_eta from the highest initial free surface."""
+    grid = RasterModelGrid((5, 60), xy_spacing=0.25)
+    grid.set_closed_boundaries_at_grid_edges(False, True, False, True)
+    z = grid.add_field(
+        "topographic__elevation", np.where(grid.x_of_node < 5.0, 30.0, 0.0),
+        at="node",
+    )  # fmt: skip
+    h = grid.add_zeros("mass_flow__thickness", at="node")
+    h[grid.core_nodes[grid.x_of_node[grid.core_nodes] < 4.0]] = 10.0
+    top = (z + h).max()
+    h_max = h.max()
+    flow = CoulombMixtureFlow(grid, bed_friction_angle=30.0)
+    flow.run_one_step(1.0)
+    g = 9.80665
+    bound = np.sqrt(2.0 * g * np.maximum(top - z, 0.0)) + 2.0 * np.sqrt(g * h_max)
+    speed = grid.at_node["mass_flow__max_speed"]
+    core = grid.core_nodes
+    assert speed[core].max() > 5.0  # it moved
+    assert np.all(speed[core] <= bound[core])
+
+
+def test_recorded_speed_is_the_along_bed_speed_on_a_plane():
+    """Item 7: on a plane (any azimuth) the limited slope is the plane's, so
+    the recorded speed is |V| = sqrt(|u|^2 + (u . grad b)^2) exactly."""
+    from landlab_coulomb.physics.kinematics import record_maxima
+    from landlab_coulomb.raster.neighbours import CORE
+    from landlab_coulomb.state import FlowState, RunningMaxima
+
+    shape = (5, 6)
+    rows, cols = np.mgrid[0:5, 0:6].astype(float)
+    gx, gy = 0.4, -0.3
+    bed = gx * 2.0 * cols + gy * 2.0 * rows
+    kinds = np.full(shape, CORE, dtype=np.int8)
+    u = np.full(shape, 1.5)
+    v = np.full(shape, -2.0)
+    maxima = RunningMaxima(np.zeros(shape), np.zeros(shape))
+    state = FlowState(np.ones(shape), u, v, np.zeros((0, *shape)))
+    record_maxima(state, bed, kinds, 2.0, 2.0, (0, 5, 0, 6), maxima)
+    expected = math.sqrt(1.5**2 + 2.0**2 + (1.5 * gx - 2.0 * gy) ** 2)
+    assert np.allclose(maxima.speed, expected, rtol=1e-14, atol=0)
+    assert np.array_equal(maxima.thickness, np.ones(shape))

@@ -16,6 +16,7 @@ of :mod:`landlab_coulomb.state` and a region ``(r0, r1, c0, c1)``:
   geometry, memories, parameters, region) -> unsettled``;
 - ``basal_update(...) -> (rate, moving)``;
 - ``basal_drag(...)``;
+- ``record_maxima(state, bed, kinds, dx, dy, region, maxima)``;
 - ``copy_to_ghosts(array, ghost, twin)`` and ``wet_bounding_box(thickness,
   kinds, row_lo, row_hi, col_lo, col_hi)``.
 

@@ -5,6 +5,7 @@ from ..fv.positivity import draining_factors
 from ..fv.stage import basal_update, explicit_update, prepare_stage
 from ..physics.basal_drag import basal_drag_step
 from ..physics.internal_stress import internal_stress_pass
+from ..physics.kinematics import record_maxima
 from ..raster.bed_geometry import bed_geometry
 from ..raster.neighbours import copy_to_ghosts
 from ..raster.wet_region import wet_bounding_box
@@ -20,6 +21,7 @@ class NumbaCPU:
     explicit_update = staticmethod(explicit_update)
     basal_update = staticmethod(basal_update)
     basal_drag = staticmethod(basal_drag_step)
+    record_maxima = staticmethod(record_maxima)
     copy_to_ghosts = staticmethod(copy_to_ghosts)
     wet_bounding_box = staticmethod(wet_bounding_box)
 

@@ -13,8 +13,8 @@ positivity limiter and the internal stresses between them (the map is in
    sources, pore-pressure transport and drainage; it leaves the trial velocity
    before the internal stresses and basal resistance;
 3. :func:`basal_update`: basal resistance (31), projected with ``a1 dt``
-   (``docs/decisions/coulomb-friction-projection.md``), the CFL rate of the
-   result and the running maxima.
+   (``docs/decisions/coulomb-friction-projection.md``), and the CFL rate of
+   the result.
 """
 
 import numpy as np
@@ -29,7 +29,6 @@ from ..physics.gravity import (
     normal_gravity,
     reconstructed_bed_slope,
 )
-from ..physics.kinematics import record_maxima
 from ..physics.lateral_viscosity import lateral_viscous_force
 from ..physics.pore_pressure import aged, clipped_pore_pressure, pore_pressure_ratio
 from ..physics.sources import add_mass_and_momentum, add_scalar
@@ -236,17 +235,16 @@ def explicit_update(
 
 @njit(cache=True, parallel=True, error_model="numpy")
 def basal_update(
-    dt_project, update_maxima, state_in, state_out, kinds, geometry,
-    stage_coefficients, materials, parameters, region, maxima,
+    dt_project, state_in, state_out, kinds, geometry, stage_coefficients,
+    materials, parameters, region,
 ):  # fmt: skip
     """Basal resistance on the trial velocity of ``state_out`` over
-    ``dt_project``, the running maxima if ``update_maxima``.
+    ``dt_project``.
 
     Returns ``(rate, moving)``: the largest CFL rate of the result (1/s) and the
     number of cells left moving.
     """
     out_u, out_v = state_out.x_velocity, state_out.y_velocity
-    max_thickness, max_speed = maxima
     r0, r1, c0, c1 = region
     n = r1 - r0
     rate_row = np.zeros(n)
@@ -272,11 +270,6 @@ def basal_update(
                 )
                 rate = cfl_rate(h, u, v, k_eff, g0, parameters.dx, parameters.dy)
                 rate_row[i] = max(rate_row[i], rate)
-            if update_maxima:
-                record_maxima(
-                    max_thickness, max_speed, r, c, h, u, v,
-                    geometry.slope_x[r, c], geometry.slope_y[r, c],
-                )  # fmt: skip
             if u != 0.0 or v != 0.0:
                 moved_row[i] += 1
     rate = rate_row.max() if n > 0 else 0.0

@@ -9,7 +9,6 @@ import math
 from numba import njit, prange
 
 from ..raster.neighbours import CORE, is_wet
-from .kinematics import record_maxima
 
 
 def drag_coefficient(fluid_volume_fraction, fluid_viscosity, density):
@@ -33,7 +32,7 @@ def drag_exponent(dt, drag_coefficient, bed_normal_thickness):
 @njit(cache=True, parallel=True, error_model="numpy")
 def basal_drag_step(
     state, start_x_velocity, start_y_velocity, geometry, kinds, parameters, dt,
-    region, maxima,
+    region,
 ):  # fmt: skip
     """Basal viscous drag of (39) over one step by exponential integration.
 
@@ -44,20 +43,17 @@ def basal_drag_step(
     ``u_old`` its start. This is exact for the pure decay, for the terminal
     speed and for the approach to it in (46), and stable however stiff the
     drag. A cell that the step brought to rest stays at rest, and the drag
-    never reverses the step's direction. Updates the running ``maxima``.
+    never reverses the step's direction.
     """
     # Unpacked before the parallel loop: numba loses writes made through a
     # tuple's arrays inside prange (docs/decisions/named-state.md).
     thickness, u, v = state.thickness, state.x_velocity, state.y_velocity
-    max_thickness, max_speed = maxima
     r0, r1, c0, c1 = region
     for r in prange(r0, r1):
         for c in range(c0, c1):
             h = thickness[r, c]
             if kinds[r, c] != CORE:
                 continue
-            if h > max_thickness[r, c]:
-                max_thickness[r, c] = h
             if not is_wet(h, parameters.dry_thickness):
                 continue
             u_step = u[r, c]
@@ -78,7 +74,3 @@ def basal_drag_step(
                 v_new = 0.0
             u[r, c] = u_new
             v[r, c] = v_new
-            record_maxima(
-                max_thickness, max_speed, r, c, h, u_new, v_new,
-                geometry.slope_x[r, c], geometry.slope_y[r, c],
-            )  # fmt: skip

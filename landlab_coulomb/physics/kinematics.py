@@ -2,11 +2,18 @@
 
 The velocity is tangent to the bed, so its vertical component is ``u . grad b``
 and the along-bed speed is ``|V| = sqrt(|u|^2 + (u . grad b)^2)``
-(``docs/theory.md``).
+(``docs/theory.md``). The running maxima take ``grad b`` as the limited
+one-sided bed difference, the bed slope the reconstruction sees: the centred
+difference across a cliff is the cliff's height over two cells, which turned a
+10 m/s horizontal speed at its top into 78 m/s
+(``docs/decisions/max-speed-slope.md``).
 """
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
+
+from ..fv.reconstruction import minmod
+from ..raster.neighbours import CORE, has_bed
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -24,15 +31,57 @@ def along_bed_speed(u, v, slope_x, slope_y):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def record_maxima(max_thickness, max_speed, r, c, thickness, u, v, slope_x, slope_y):
-    """Raise the running maxima of thickness and along-bed speed at ``(r, c)``.
+def limited_bed_slope(bed, kinds, r, c, dr, dc, spacing):
+    """The bed slope at ``(r, c)`` along ``(dr, dc)``: the minmod of the two
+    one-sided differences, the one there is beside a closed or missing node,
+    zero with neither.
 
-    The two arrays of a :class:`~landlab_coulomb.state.RunningMaxima` come one by
-    one: numba loses writes made through a tuple's arrays inside a parallel loop
-    (``docs/decisions/named-state.md``).
+    Examples
+    --------
+    >>> import numpy as np
+    >>> bed = np.array([[0.0, 0.0, 30.0, 30.0]])
+    >>> kinds = np.zeros((1, 4), dtype=np.int8)
+    >>> limited_bed_slope(bed, kinds, 0, 1, 0, 1, 0.25)  # at the cliff's foot
+    0.0
+    >>> limited_bed_slope(np.array([[0.0, 1.0, 2.0]]), kinds, 0, 1, 0, 1, 0.5)
+    2.0
     """
-    if thickness > max_thickness[r, c]:
-        max_thickness[r, c] = thickness
-    speed = along_bed_speed(u, v, slope_x, slope_y)
-    if speed > max_speed[r, c]:
-        max_speed[r, c] = speed
+    back = has_bed(kinds, r - dr, c - dc)
+    ahead = has_bed(kinds, r + dr, c + dc)
+    if back and ahead:
+        return (
+            minmod(bed[r, c] - bed[r - dr, c - dc], bed[r + dr, c + dc] - bed[r, c])
+            / spacing
+        )
+    if ahead:
+        return (bed[r + dr, c + dc] - bed[r, c]) / spacing
+    if back:
+        return (bed[r, c] - bed[r - dr, c - dc]) / spacing
+    return 0.0
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def record_maxima(state, bed, kinds, dx, dy, region, maxima):
+    """Raise the running maxima of thickness and along-bed speed (with the
+    :func:`limited_bed_slope`) on the region's core cells."""
+    # Unpacked before the parallel loop: numba loses writes made through a
+    # tuple's arrays inside prange (docs/decisions/named-state.md).
+    thickness, u, v = state.thickness, state.x_velocity, state.y_velocity
+    max_thickness, max_speed = maxima
+    r0, r1, c0, c1 = region
+    for r in prange(r0, r1):
+        for c in range(c0, c1):
+            if kinds[r, c] != CORE:
+                continue
+            h = thickness[r, c]
+            if h > max_thickness[r, c]:
+                max_thickness[r, c] = h
+            if u[r, c] == 0.0 and v[r, c] == 0.0:
+                continue
+            speed = along_bed_speed(
+                u[r, c], v[r, c],
+                limited_bed_slope(bed, kinds, r, c, 0, 1, dx),
+                limited_bed_slope(bed, kinds, r, c, 1, 0, dy),
+            )  # fmt: skip
+            if speed > max_speed[r, c]:
+                max_speed[r, c] = speed

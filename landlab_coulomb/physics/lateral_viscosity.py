@@ -52,13 +52,13 @@ def _wet_flow(kinds, thickness, r, c, dry_thickness):
 
 @njit(cache=True, inline="always", error_model="numpy")
 def viscous_face_flux(
-    u, thickness, kinds, geometry, dry_thickness, direction, spacing,
-    cross_spacing, r, c, r_own, c_own,
+    u, v, thickness, kinds, slope_x, slope_y, cos_theta, dry_thickness, direction,
+    spacing, cross_spacing, r, c, r_own, c_own,
 ):  # fmt: skip
-    """``H_face (G^-1 grad u) . n`` (m3/s2 per unit viscosity) on the face
-    between ``(r, c)`` and its high neighbour along ``direction`` (0: x, the
-    face ``(r, c)|(r, c + 1)``; 1: y, ``(r, c)|(r + 1, c)``), for the wet cell
-    ``(r_own, c_own)``, one of the two.
+    """``H_face (G^-1 grad u) . n`` (m3/s2 per unit viscosity) of both velocity
+    components ``u`` and ``v`` on the face between ``(r, c)`` and its high
+    neighbour along ``direction`` (0: x, the face ``(r, c)|(r, c + 1)``; 1: y,
+    ``(r, c)|(r + 1, c)``), for the wet cell ``(r_own, c_own)``, one of the two.
 
     Between two wet flow cells ``H_face`` and ``G^-1`` are the means of the two
     cells', the normal derivative is the difference across the face, and the
@@ -74,22 +74,18 @@ def viscous_face_flux(
     rh, ch = r + dr, c + dc
     own_low = r_own == r and c_own == c
     ro, co = (rh, ch) if own_low else (r, c)  # the other cell
+    slope_n = slope_x if direction == 0 else slope_y
+    slope_t = slope_y if direction == 0 else slope_x
     if not flow_neighbour(kinds, ro, co):
         if kinds[ro, co] != CLOSED:
-            return 0.0
-        slope_n = (geometry.slope_x if direction == 0 else geometry.slope_y)[
-            r_own, c_own
-        ]
-        metric = face_normal_metric(slope_n, geometry.cos_theta[r_own, c_own])
-        gradient = -2.0 * u[r_own, c_own] / spacing
+            return 0.0, 0.0
+        metric = face_normal_metric(slope_n[r_own, c_own], cos_theta[r_own, c_own])
+        scale = -2.0 * thickness[r_own, c_own] * metric / spacing
         if not own_low:
-            gradient = -gradient
-        return thickness[r_own, c_own] * metric * gradient
+            scale = -scale
+        return scale * u[r_own, c_own], scale * v[r_own, c_own]
     if not is_wet(thickness[ro, co], dry_thickness):
-        return 0.0
-    slope_n = geometry.slope_x if direction == 0 else geometry.slope_y
-    slope_t = geometry.slope_y if direction == 0 else geometry.slope_x
-    cos_theta = geometry.cos_theta
+        return 0.0, 0.0
     metric = 0.5 * (
         face_normal_metric(slope_n[r, c], cos_theta[r, c])
         + face_normal_metric(slope_n[rh, ch], cos_theta[rh, ch])
@@ -98,7 +94,8 @@ def viscous_face_flux(
         face_cross_metric(slope_n[r, c], slope_t[r, c], cos_theta[r, c])
         + face_cross_metric(slope_n[rh, ch], slope_t[rh, ch], cos_theta[rh, ch])
     )
-    flux = metric * (u[rh, ch] - u[r, c]) / spacing
+    flux_u = metric * (u[rh, ch] - u[r, c]) / spacing
+    flux_v = metric * (v[rh, ch] - v[r, c]) / spacing
     if cross != 0.0:
         if (
             _wet_flow(kinds, thickness, r + tr, c + tc, dry_thickness)
@@ -106,33 +103,47 @@ def viscous_face_flux(
             and _wet_flow(kinds, thickness, rh + tr, ch + tc, dry_thickness)
             and _wet_flow(kinds, thickness, rh - tr, ch - tc, dry_thickness)
         ):
-            tangential = (
+            weight = cross / (4.0 * cross_spacing)
+            flux_u += weight * (
                 (u[r + tr, c + tc] - u[r - tr, c - tc])
                 + (u[rh + tr, ch + tc] - u[rh - tr, ch - tc])
-            ) / (4.0 * cross_spacing)
-            flux += cross * tangential
-    return 0.5 * (thickness[r, c] + thickness[rh, ch]) * flux
+            )
+            flux_v += weight * (
+                (v[r + tr, c + tc] - v[r - tr, c - tc])
+                + (v[rh + tr, ch + tc] - v[rh - tr, ch - tc])
+            )
+    face_thickness = 0.5 * (thickness[r, c] + thickness[rh, ch])
+    return face_thickness * flux_u, face_thickness * flux_v
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+# Not inlined: inlining its four face fluxes into the stage kernel made that
+# kernel take ten minutes to compile (docs/decisions/compile-time.md).
+@njit(cache=True, error_model="numpy")
 def lateral_viscous_divergence(
-    u, thickness, kinds, geometry, dry_thickness, dx, dy, r, c
-):
-    """``div(H G^-1 grad u)`` (1/s) of one velocity component at cell
-    ``(r, c)``: the sum of its four face fluxes (:func:`viscous_face_flux`)."""
-    east = viscous_face_flux(
-        u, thickness, kinds, geometry, dry_thickness, 0, dx, dy, r, c, r, c
+    u, v, thickness, kinds, slope_x, slope_y, cos_theta, dry_thickness, dx, dy, r, c
+):  # fmt: skip
+    """``div(H G^-1 grad u)`` and ``div(H G^-1 grad v)`` (1/s) at cell
+    ``(r, c)``: the sums of its four face fluxes (:func:`viscous_face_flux`)."""
+    east_u, east_v = viscous_face_flux(
+        u, v, thickness, kinds, slope_x, slope_y, cos_theta, dry_thickness, 0, dx,
+        dy, r, c, r, c,
+    )  # fmt: skip
+    west_u, west_v = viscous_face_flux(
+        u, v, thickness, kinds, slope_x, slope_y, cos_theta, dry_thickness, 0, dx,
+        dy, r, c - 1, r, c,
+    )  # fmt: skip
+    north_u, north_v = viscous_face_flux(
+        u, v, thickness, kinds, slope_x, slope_y, cos_theta, dry_thickness, 1, dy,
+        dx, r, c, r, c,
+    )  # fmt: skip
+    south_u, south_v = viscous_face_flux(
+        u, v, thickness, kinds, slope_x, slope_y, cos_theta, dry_thickness, 1, dy,
+        dx, r - 1, c, r, c,
+    )  # fmt: skip
+    return (
+        (east_u - west_u) / dx + (north_u - south_u) / dy,
+        (east_v - west_v) / dx + (north_v - south_v) / dy,
     )
-    west = viscous_face_flux(
-        u, thickness, kinds, geometry, dry_thickness, 0, dx, dy, r, c - 1, r, c
-    )
-    north = viscous_face_flux(
-        u, thickness, kinds, geometry, dry_thickness, 1, dy, dx, r, c, r, c
-    )
-    south = viscous_face_flux(
-        u, thickness, kinds, geometry, dry_thickness, 1, dy, dx, r - 1, c, r, c
-    )
-    return (east - west) / dx + (north - south) / dy
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -145,12 +156,9 @@ def lateral_viscous_force(state, kinds, geometry, parameters, r, c):
     dry = parameters.dry_thickness
     if not (viscosity > 0.0 and is_wet(h, dry)):
         return 0.0, 0.0
-    dx, dy = parameters.dx, parameters.dy
-    return (
-        viscosity * lateral_viscous_divergence(
-            state.x_velocity, state.thickness, kinds, geometry, dry, dx, dy, r, c
-        ),
-        viscosity * lateral_viscous_divergence(
-            state.y_velocity, state.thickness, kinds, geometry, dry, dx, dy, r, c
-        ),
+    div_u, div_v = lateral_viscous_divergence(
+        state.x_velocity, state.y_velocity, state.thickness, kinds,
+        geometry.slope_x, geometry.slope_y, geometry.cos_theta, dry,
+        parameters.dx, parameters.dy, r, c,
     )  # fmt: skip
+    return viscosity * div_u, viscosity * div_v

@@ -21,7 +21,6 @@ from landlab_coulomb.state import (
     BedGeometry,
     CellCoefficients,
     FlowState,
-    RunningMaxima,
     no_sources,
     zeros_bed_geometry,
     zeros_faces,
@@ -93,9 +92,8 @@ def _stage(a0, a1, dt, order, base, state_in, state_out, kinds, sl, co, fx, fy,
         stage_coefficients, materials, geometry, parameters, no_sources(), region,
     )  # fmt: skip
     rate, moving = basal_update(
-        a1 * dt, False, state_in, state_out, kinds, geometry, stage_coefficients,
+        a1 * dt, state_in, state_out, kinds, geometry, stage_coefficients,
         materials, parameters, region,
-        RunningMaxima(np.zeros(shape), np.zeros(shape)),
     )  # fmt: skip
     return rate, moved + moving, clipped, outflow
 

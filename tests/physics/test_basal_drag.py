@@ -10,7 +10,7 @@ from landlab_coulomb.parameters import Parameters
 from landlab_coulomb.physics.basal_drag import basal_drag_step
 from landlab_coulomb.physics.basal_rheology import COULOMB
 from landlab_coulomb.raster.neighbours import CLOSED, CORE
-from landlab_coulomb.state import BedGeometry, FlowState, RunningMaxima
+from landlab_coulomb.state import BedGeometry, FlowState
 
 G = 9.80665
 
@@ -37,8 +37,6 @@ def test_basal_drag_step_pure_decay():
     u[1, 1], v[1, 1] = 1.5, -0.5
     old_u, old_v = u.copy(), v.copy()
     geom = BedGeometry(*(np.zeros(shape) for _ in range(5)), np.full(shape, 0.8))
-    max_h = np.zeros(shape)
-    max_s = np.zeros(shape)
     parameters = Parameters(
         order=2, curvature=True, pressure_mode=False, first_term=False,
         density=2000.0, gravity=G, dry_thickness=1e-6, dx=1.0, dy=1.0,
@@ -47,10 +45,9 @@ def test_basal_drag_step_pure_decay():
     )  # fmt: skip
     basal_drag_step(
         FlowState(h, u, v, np.zeros((0, *shape))), old_u, old_v, geom, kinds,
-        parameters, 2.0, (0, 3, 0, 4), RunningMaxima(max_h, max_s),
+        parameters, 2.0, (0, 3, 0, 4),
     )  # fmt: skip
     decay = math.exp(-0.15)
     assert u[1, 1] == pytest.approx(1.5 * decay, rel=1e-14)
     assert v[1, 1] == pytest.approx(-0.5 * decay, rel=1e-14)
     assert u[1, 2] == 0.0 and v[1, 2] == 0.0
-    assert max_s[1, 1] == pytest.approx(math.hypot(1.5, 0.5) * decay, rel=1e-14)
