@@ -19,6 +19,7 @@ from .parameters import (
     checked_flag,
     checked_number,
     lateral_stress_materials,
+    node_values,
     tangent_of_angle,
     unit_interval,
 )
@@ -95,9 +96,10 @@ class CoulombMixtureFlow(Component):
     hydraulic_diffusivity : float, optional
         Pore-pressure diffusivity ``D`` (m2/s, >= 0) of the bed-normal drainage
         (63); 0: pore pressure does not dissipate.
-    pore_pressure_ratio : float, optional
-        ``kappa`` in [0, 1]: the initial ``lambda`` where no pore-pressure field is
-        given.
+    pore_pressure_ratio : float or array of float, optional
+        ``kappa`` in [0, 1], one value or one per node: the initial ``lambda``
+        where no pore-pressure field is given, and that of mass added without
+        one (:meth:`add_release` gives a release its own).
     earth_pressure : {"coulomb", "hydrostatic"}, optional
         Lateral stress closure. ``"coulomb"``: the solid's lateral stress
         coefficient lies between ``k_act`` and ``k_pass`` of (24) (both equal to
@@ -347,9 +349,10 @@ class CoulombMixtureFlow(Component):
         diffusivity = checked_number(
             hydraulic_diffusivity, "hydraulic_diffusivity", "[0, inf)", lambda x: x >= 0
         )
-        self._kappa = checked_number(
-            pore_pressure_ratio, "pore_pressure_ratio", "[0, 1]", unit_interval
-        )
+        self._kappa = node_values(
+            pore_pressure_ratio, "pore_pressure_ratio", nodes, shape, "[0, 1]",
+            unit_interval,
+        )  # fmt: skip
         gravity = checked_number(g, "g", "(0, 100] m/s2", lambda x: 0 < x <= 100)
         cfl = checked_number(cfl, "cfl", "[0.01, 1)", lambda x: 0.01 <= x < 1)
         dry_thickness = checked_number(
@@ -537,6 +540,91 @@ class CoulombMixtureFlow(Component):
         self._remember_fields()
         self._stepper.is_at_rest = False
 
+    def add_release(self, thickness, pore_pressure_ratio=None):
+        """Add released material on core nodes, with its own pore pressure.
+
+        The added material is undrained, with ``lambda`` = ``pore_pressure_ratio``
+        (``kappa`` if not given); where mass is already there the two mix like
+        pressures, ``lambda = (H_old lambda_old + H_added lambda_added) / H`` with
+        ``lambda_old`` the current (drained) ratio, and the mixture starts
+        undrained. Works on a new or a running component, before or after
+        :meth:`deposit`.
+
+        Parameters
+        ----------
+        thickness : float or array of float
+            Vertical thickness to add (m, >= 0), one value per node (or one for
+            every core node); it must be 0 on boundary nodes.
+        pore_pressure_ratio : float or array of float, optional
+            ``lambda`` of the added material, in [0, 1].
+
+        Returns
+        -------
+        float
+            The added volume (m3).
+
+        Examples
+        --------
+        >>> from landlab import RasterModelGrid
+        >>> grid = RasterModelGrid((5, 5))
+        >>> _ = grid.add_zeros("topographic__elevation", at="node")
+        >>> _ = grid.add_zeros("mass_flow__thickness", at="node")
+        >>> flow = CoulombMixtureFlow(grid, pore_pressure_ratio=0.2)
+        >>> release = np.zeros(grid.number_of_nodes)
+        >>> release[12] = 2.0
+        >>> flow.add_release(release, pore_pressure_ratio=0.6)
+        2.0
+        >>> p = grid.at_node["mass_flow__basal_pore_pressure"][12]
+        >>> print(round(p / (2000.0 * 9.80665 * 2.0), 12))
+        0.6
+        """
+        nodes = self._grid.number_of_nodes
+        shape = self._shape
+        added = node_values(
+            thickness, "thickness", nodes, shape, "[0, inf) m", lambda x: x >= 0.0
+        )
+        ratio_added = (
+            self._kappa
+            if pore_pressure_ratio is None
+            else node_values(
+                pore_pressure_ratio, "pore_pressure_ratio", nodes, shape, "[0, 1]",
+                unit_interval,
+            )  # fmt: skip
+        )
+        core = self._kinds == CORE
+        if np.ndim(thickness) == 0:
+            added = np.where(core, added, 0.0)
+        elif np.any(added[~core] > 0.0):
+            raise ValueError("thickness: must be 0 on boundary nodes")
+        self._sync_from_fields()
+        cells = core & (added > 0.0)
+        if not np.any(cells):
+            return 0.0
+        stepper = self._stepper
+        at_node = self._grid.at_node
+        sigma_old = self._static_normal_stress()
+        pressure = at_node["mass_flow__basal_pore_pressure"].reshape(shape)
+        ratio_old = np.where(sigma_old > 0.0, pressure / np.where(
+            sigma_old > 0.0, sigma_old, 1.0), 0.0)  # fmt: skip
+        old = stepper.thickness.copy()
+        stepper.thickness[cells] += added[cells]
+        ratio = (old * ratio_old + added * ratio_added) / np.where(
+            cells, stepper.thickness, 1.0
+        )
+        if stepper.scalar_count == 0 and np.any(ratio[cells] > 0.0):
+            stepper.set_scalar_count(2 if self._parameters.diffusivity > 0.0 else 1)
+        if self._parameters.pressure_mode:
+            ratio = ratio * self._static_normal_stress()
+        stepper.scalars[0][cells] = ratio[cells]
+        stepper.scalars[1][cells] = 0.0
+        if stepper.looped:
+            stepper.copy_to_ghosts(stepper.thickness, stepper.scalars)
+        stepper.is_at_rest = False
+        stepper.find_wet_box()
+        self._write_pore_pressure((0, shape[0], 0, shape[1]))
+        self._remember_fields()
+        return float(added[cells].sum() * self._parameters.dx * self._parameters.dy)
+
     def reset_maxima(self):
         """Start the running maxima afresh from the current state, e.g. for
         per-event hazard maps in a model that releases many events on one grid.
@@ -671,14 +759,14 @@ class CoulombMixtureFlow(Component):
         drained = fraction > 0.0
         observed = np.minimum(pressure[given] / sigma0[given], 1.0)
         ratio[given] = np.where(
-            drained, observed / np.where(drained, fraction, 1.0), self._kappa
+            drained, observed / np.where(drained, fraction, 1.0), self._kappa[given]
         )
         added = wet & ~edited
         if np.any(added):
             old = self._written_thickness[added]
             new = np.maximum(thickness[added], old)
             ratio[added] = (
-                old * self._written_ratio[added] + (new - old) * self._kappa
+                old * self._written_ratio[added] + (new - old) * self._kappa[added]
             ) / new
         value = ratio * sigma0 if pressure_mode else ratio
         stepper.scalars[0][cells] = value[cells]

@@ -41,7 +41,7 @@ DENOMINATOR_FLOOR = 0.5
 
 
 def unit_interval(x):
-    return 0.0 <= x <= 1.0
+    return (0.0 <= x) & (x <= 1.0)
 
 
 def check_choice(value, name, choices):
@@ -113,6 +113,41 @@ def checked_flag(value, name):
     return bool(value)
 
 
+def node_values(value, name, number_of_nodes, shape, allowed, is_allowed):
+    """A float or an array of one value per node, as floats of ``shape``; a
+    ValueError naming the parameter and its range otherwise.
+
+    Examples
+    --------
+    >>> node_values(0.5, "pore_pressure_ratio", 4, (2, 2), "[0, 1]", lambda x: x <= 1)
+    array([[0.5, 0.5],
+           [0.5, 0.5]])
+    >>> node_values([0, 2, 0, 0], "pore_pressure_ratio", 4, (2, 2), "[0, 1]",
+    ...             lambda x: x <= 1)
+    Traceback (most recent call last):
+    ...
+    ValueError: pore_pressure_ratio: must be in [0, 1] at every node
+    """
+    if isinstance(value, (str, bytes, bool, np.bool_)):
+        raise ValueError(f"{name}: must be a number in {allowed}, not {value!r}")
+    try:
+        values = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(
+            f"{name}: must be a number in {allowed} or one per node, not {value!r}"
+        ) from None
+    if values.ndim == 0:
+        values = np.full(number_of_nodes, float(values))
+    elif values.shape != (number_of_nodes,):
+        raise ValueError(
+            f"{name}: must be a float or an array of one value per node "
+            f"({number_of_nodes}), not shape {values.shape}"
+        )
+    if not np.all(np.isfinite(values)) or not np.all(is_allowed(values)):
+        raise ValueError(f"{name}: must be in {allowed} at every node")
+    return values.reshape(shape)
+
+
 def tangent_of_angle(angle, name, number_of_nodes, shape):
     """tan of an angle in degrees given as a float or a node array, as ``shape``.
 
@@ -122,25 +157,13 @@ def tangent_of_angle(angle, name, number_of_nodes, shape):
     array([[1., 1.],
            [1., 1.]])
     """
-    values = np.asarray(angle, dtype=float)
-    if values.ndim == 0:
-        values = np.full(number_of_nodes, float(values))
-    elif values.shape != (number_of_nodes,):
-        raise ValueError(
-            f"{name}: must be a float or an array of one value per node "
-            f"({number_of_nodes}), not shape {values.shape}"
-        )
-    if (
-        not np.all(np.isfinite(values))
-        or np.any(values < 0.0)
-        or np.any(values > MAX_FRICTION_ANGLE)
-    ):
-        raise ValueError(
-            f"{name}: must be in [0, {MAX_FRICTION_ANGLE:g}] degrees (steeper "
-            "angles make the earth-pressure wave speed and the time step "
-            "impractical)"
-        )
-    return np.tan(np.radians(values)).reshape(shape)
+    degrees = node_values(
+        angle, name, number_of_nodes, shape,
+        f"[0, {MAX_FRICTION_ANGLE:g}] degrees (steeper angles make the "
+        "earth-pressure wave speed and the time step impractical)",
+        lambda a: (a >= 0.0) & (a <= MAX_FRICTION_ANGLE),
+    )  # fmt: skip
+    return np.tan(np.radians(degrees))
 
 
 def lateral_stress_materials(tan_bed_friction, tan_internal_friction, coulomb):
