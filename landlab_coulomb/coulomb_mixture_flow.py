@@ -583,14 +583,12 @@ class CoulombMixtureFlow(Component):
         added = node_values(
             thickness, "thickness", nodes, shape, "[0, inf) m", lambda x: x >= 0.0
         )
-        ratio_added = (
-            self._kappa
-            if pore_pressure_ratio is None
-            else node_values(
+        ratio_added = self._kappa
+        if pore_pressure_ratio is not None:
+            ratio_added = node_values(
                 pore_pressure_ratio, "pore_pressure_ratio", nodes, shape, "[0, 1]",
                 unit_interval,
             )  # fmt: skip
-        )
         core = self._kinds == CORE
         if np.ndim(thickness) == 0:
             added = np.where(core, added, 0.0)
