@@ -17,6 +17,7 @@ MODULES = (
     "landlab_coulomb.analytic",
     "landlab_coulomb.scaling",
     "landlab_coulomb.scenes",
+    "landlab_coulomb.source_area_screener",
     "landlab_coulomb.cli",
     "landlab_coulomb.stepper",
     "landlab_coulomb.backends",

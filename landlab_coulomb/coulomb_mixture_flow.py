@@ -350,9 +350,12 @@ class CoulombMixtureFlow(Component):
             hydraulic_diffusivity, "hydraulic_diffusivity", "[0, inf)", lambda x: x >= 0
         )
         self._kappa = node_values(
-            pore_pressure_ratio, "pore_pressure_ratio", nodes, shape, "[0, 1]",
-            unit_interval,
+            pore_pressure_ratio, "pore_pressure_ratio", nodes, "[0, 1]",
+            unit_interval, shape,
         )  # fmt: skip
+        if np.ndim(pore_pressure_ratio) == 0:
+            # One value: no array per node is kept.
+            self._kappa = np.broadcast_to(self._kappa[0, 0], shape)
         gravity = checked_number(g, "g", "(0, 100] m/s2", lambda x: 0 < x <= 100)
         cfl = checked_number(cfl, "cfl", "[0.01, 1)", lambda x: 0.01 <= x < 1)
         dry_thickness = checked_number(
@@ -581,13 +584,13 @@ class CoulombMixtureFlow(Component):
         nodes = self._grid.number_of_nodes
         shape = self._shape
         added = node_values(
-            thickness, "thickness", nodes, shape, "[0, inf) m", lambda x: x >= 0.0
+            thickness, "thickness", nodes, "[0, inf) m", lambda x: x >= 0.0, shape
         )
         ratio_added = self._kappa
         if pore_pressure_ratio is not None:
             ratio_added = node_values(
-                pore_pressure_ratio, "pore_pressure_ratio", nodes, shape, "[0, 1]",
-                unit_interval,
+                pore_pressure_ratio, "pore_pressure_ratio", nodes, "[0, 1]",
+                unit_interval, shape,
             )  # fmt: skip
         core = self._kinds == CORE
         if np.ndim(thickness) == 0:

@@ -113,39 +113,43 @@ def checked_flag(value, name):
     return bool(value)
 
 
-def node_values(value, name, number_of_nodes, shape, allowed, is_allowed):
-    """A float or an array of one value per node, as floats of ``shape``; a
-    ValueError naming the parameter and its range otherwise.
+def node_values(value, name, number_of_nodes, allowed, is_allowed, shape=None):
+    """A float or an array of one value per node, as a new float array (of
+    ``shape`` if given); a ValueError naming the parameter and its ``allowed``
+    range unless every value is finite and passes ``is_allowed`` (vectorised).
 
     Examples
     --------
-    >>> node_values(0.5, "pore_pressure_ratio", 4, (2, 2), "[0, 1]", lambda x: x <= 1)
-    array([[0.5, 0.5],
-           [0.5, 0.5]])
-    >>> node_values([0, 2, 0, 0], "pore_pressure_ratio", 4, (2, 2), "[0, 1]",
-    ...             lambda x: x <= 1)
+    >>> node_values(2.0, "cohesion", 3, "[0, inf) Pa", lambda x: x >= 0)
+    array([2., 2., 2.])
+    >>> node_values([1.0, -1.0, 0.0], "cohesion", 3, "[0, inf) Pa", lambda x: x >= 0)
     Traceback (most recent call last):
     ...
-    ValueError: pore_pressure_ratio: must be in [0, 1] at every node
+    ValueError: cohesion: must be in [0, inf) Pa on every node
     """
+    problem = (
+        f"{name}: must be a number or an array of one number per node, "
+        f"in {allowed}, not {value!r}"
+    )
     if isinstance(value, (str, bytes, bool, np.bool_)):
-        raise ValueError(f"{name}: must be a number in {allowed}, not {value!r}")
+        raise ValueError(problem)
     try:
-        values = np.asarray(value, dtype=float)
+        values = np.asarray(value)
+        if values.dtype.kind not in "iuf":
+            raise TypeError
+        values = values.astype(float)
     except (TypeError, ValueError):
-        raise ValueError(
-            f"{name}: must be a number in {allowed} or one per node, not {value!r}"
-        ) from None
+        raise ValueError(problem) from None
     if values.ndim == 0:
         values = np.full(number_of_nodes, float(values))
     elif values.shape != (number_of_nodes,):
         raise ValueError(
-            f"{name}: must be a float or an array of one value per node "
+            f"{name}: must be a number or an array of one value per node "
             f"({number_of_nodes}), not shape {values.shape}"
         )
     if not np.all(np.isfinite(values)) or not np.all(is_allowed(values)):
-        raise ValueError(f"{name}: must be in {allowed} at every node")
-    return values.reshape(shape)
+        raise ValueError(f"{name}: must be in {allowed} on every node")
+    return values.reshape(shape) if shape is not None else values
 
 
 def tangent_of_angle(angle, name, number_of_nodes, shape):
@@ -158,10 +162,10 @@ def tangent_of_angle(angle, name, number_of_nodes, shape):
            [1., 1.]])
     """
     degrees = node_values(
-        angle, name, number_of_nodes, shape,
+        angle, name, number_of_nodes,
         f"[0, {MAX_FRICTION_ANGLE:g}] degrees (steeper angles make the "
         "earth-pressure wave speed and the time step impractical)",
-        lambda a: (a >= 0.0) & (a <= MAX_FRICTION_ANGLE),
+        lambda a: (a >= 0.0) & (a <= MAX_FRICTION_ANGLE), shape,
     )  # fmt: skip
     return np.tan(np.radians(degrees))
 

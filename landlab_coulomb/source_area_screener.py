@@ -18,6 +18,7 @@ from .parameters import (
     MAX_FRICTION_ANGLE,
     checked_flag,
     checked_number,
+    node_values,
 )
 
 #: Density of water (kg/m3): the default pore-fluid density.
@@ -35,52 +36,10 @@ def _is_number_like(value):
     return not isinstance(value, (str, bytes, bool, np.bool_))
 
 
-def _node_values(value, name, number_of_nodes, allowed, is_allowed):
-    """A float or a node array as a float array of one value per node.
-
-    Raises a ValueError naming ``name`` and the ``allowed`` range unless every
-    value is finite and passes ``is_allowed`` (a vectorised predicate).
-
-    Examples
-    --------
-    >>> _node_values(2.0, "cohesion", 3, "[0, inf) Pa", lambda x: x >= 0)
-    array([2., 2., 2.])
-    >>> _node_values([1.0, -1.0, 0.0], "cohesion", 3, "[0, inf) Pa", lambda x: x >= 0)
-    Traceback (most recent call last):
-    ...
-    ValueError: cohesion: must be in [0, inf) Pa on every node
-    """
-    if not _is_number_like(value):
-        raise ValueError(
-            f"{name}: must be a number or an array of one number per node, "
-            f"in {allowed}, not {value!r}"
-        )
-    try:
-        values = np.asarray(value)
-        if values.dtype.kind not in "iuf":
-            raise TypeError
-        values = values.astype(float)
-    except (TypeError, ValueError):
-        raise ValueError(
-            f"{name}: must be a number or an array of one number per node, "
-            f"in {allowed}, not {value!r}"
-        ) from None
-    if values.ndim == 0:
-        values = np.full(number_of_nodes, float(values))
-    elif values.shape != (number_of_nodes,):
-        raise ValueError(
-            f"{name}: must be a number or an array of one value per node "
-            f"({number_of_nodes}), not shape {values.shape}"
-        )
-    if not np.all(np.isfinite(values)) or not np.all(is_allowed(values)):
-        raise ValueError(f"{name}: must be in {allowed} on every node")
-    return values.copy()
-
-
 def _friction_angle(value, name, number_of_nodes):
     """A friction angle (degrees) per node, in [0, MAX_FRICTION_ANGLE] as for
     the flow component."""
-    return _node_values(
+    return node_values(
         value,
         name,
         number_of_nodes,
@@ -540,14 +499,14 @@ class SourceAreaScreener(Component):
                 )
             )
         )
-        self._density = _node_values(
+        self._density = node_values(
             mixture_density,
             "mixture_density",
             nodes,
             "(0, inf) kg/m3",
             lambda x: x > 0.0,
         )
-        self._cohesion = _node_values(
+        self._cohesion = node_values(
             cohesion, "cohesion", nodes, "[0, inf) Pa", lambda x: x >= 0.0
         )
         self._fluid_density = checked_number(
@@ -597,9 +556,7 @@ class SourceAreaScreener(Component):
                 allowed, predicate = "[0, inf) m", (lambda x: x >= 0.0)
             else:
                 allowed, predicate = "[0, 1]", (lambda x: (x >= 0.0) & (x <= 1.0))
-            self._pressure_source = _node_values(
-                source, kind, nodes, allowed, predicate
-            )
+            self._pressure_source = node_values(source, kind, nodes, allowed, predicate)
         elif kind is not None and not isinstance(source, str):
             raise ValueError(
                 f"{kind}: must be a number, an array of one number per node, or "

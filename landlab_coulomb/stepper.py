@@ -84,8 +84,15 @@ class SSPRK2Stepper:
             self.coefficients.normal_gravity, np.zeros(shape), np.zeros(shape)
         )
         self.factor = np.ones(shape)
-        self.start_velocity = (np.zeros(shape), np.zeros(shape))
-        self.stress_memory = (new_stress_memory(shape), new_stress_memory(shape))
+        # Only what the chosen terms use (the velocity at the start of a step
+        # for the basal drag, the last projection for the internal stresses).
+        drag = parameters.drag_coefficient > 0.0
+        self.start_velocity = (np.zeros(shape), np.zeros(shape)) if drag else None
+        self.stress_memory = (
+            (new_stress_memory(shape), new_stress_memory(shape))
+            if internal_stress
+            else None
+        )
         # The undrained pore pressure (or ratio), and the drainage age when
         # pore pressure drains.
         self.scalars = np.zeros((2, *shape))

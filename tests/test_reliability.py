@@ -393,3 +393,55 @@ def test_recorded_speed_is_the_along_bed_speed_on_a_plane():
     expected = math.sqrt(1.5**2 + 2.0**2 + (1.5 * gx - 2.0 * gy) ** 2)
     assert np.allclose(maxima.speed, expected, rtol=1e-14, atol=0)
     assert np.array_equal(maxima.thickness, np.ones(shape))
+
+
+def _pile_kwargs(earth_pressure, order):
+    return dict(
+        bed_friction_angle=35.0, internal_friction_angle=40.0,
+        earth_pressure=earth_pressure, order=order,
+    )  # fmt: skip
+
+
+@pytest.mark.parametrize("order", [1, 2])
+@pytest.mark.parametrize("earth_pressure", ["coulomb", "hydrostatic"])
+def test_plateau_with_a_thin_rim_stays_bit_for_bit_static(earth_pressure, order):
+    """Item 5, minimal case: a 0.3 m plateau with a 1 cm rim cell, surface slope
+    0.29 against tan 35 = 0.70. Before: at order 2 six cells changed and the
+    rim grew from 1.0 to 2.4 cm (the rim's capacity could not absorb the
+    Riemann-pressure excess, so the face carried HLL mass diffusion)."""
+    grid = RasterModelGrid((7, 12), xy_spacing=1.0)
+    grid.add_zeros("topographic__elevation", at="node")
+    h = grid.add_zeros("mass_flow__thickness", at="node")
+    x = grid.x_of_node
+    h[(x >= 2) & (x <= 6)] = 0.3
+    h[x == 7] = 0.01
+    h[grid.boundary_nodes] = 0.0
+    before = h.copy()
+    flow = CoulombMixtureFlow(grid, **_pile_kwargs(earth_pressure, order))
+    flow.run_one_step(2.0)
+    assert np.array_equal(h, before)
+    assert flow.is_at_rest
+    assert not np.any(grid.at_node["mass_flow__x_velocity"])
+
+
+@pytest.mark.parametrize("order", [1, 2])
+@pytest.mark.parametrize("earth_pressure", ["coulomb", "hydrostatic"])
+def test_cone_below_repose_on_a_tilted_plane_stays_static(earth_pressure, order):
+    """Item 5, second case: a cone H = 4 - 0.35 r (0.5 m cells) on a 5 degree
+    plane, phi_bed = 35. Before (hydrostatic, order 2): 16 margin cells changed
+    by up to 2.7 mm in the first 0.1 s while every speed stayed 0 (order 1:
+    mass reached 4 dry cells)."""
+    grid = RasterModelGrid((51, 51), xy_spacing=0.5)
+    z = grid.add_field(
+        "topographic__elevation", math.tan(math.radians(5.0)) * grid.x_of_node,
+        at="node",
+    )  # fmt: skip
+    r = np.hypot(grid.x_of_node - 12.5, grid.y_of_node - 12.5)
+    h = grid.add_field("mass_flow__thickness", np.maximum(4.0 - 0.35 * r, 0.0))
+    h[grid.boundary_nodes] = 0.0
+    before = h.copy()
+    flow = CoulombMixtureFlow(grid, **_pile_kwargs(earth_pressure, order))
+    flow.run_one_step(1.0)
+    assert np.array_equal(h, before), np.abs(h - before).max()
+    assert flow.is_at_rest
+    assert np.array_equal(z, grid.at_node["topographic__elevation"])

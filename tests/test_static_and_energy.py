@@ -83,19 +83,6 @@ def test_stable_cone_is_bit_for_bit_static_order2(tilt):
     assert flow.volume == volume and flow.outflow_volume == 0.0
 
 
-_ORDER1_STATIC_RULE = (
-    "at order 1 no mass crosses a face between two cells at rest, whatever their "
-    "friction (the first-order Riemann pressure overloads thin rims, so the "
-    "capacity test used at order 2 cannot be used): a pile that is released from "
-    "rest by its own pressure alone does not start at order 1"
-)
-
-ORDERS_WITH_ORDER1_STATIC_RULE = [
-    pytest.param(1, marks=pytest.mark.xfail(strict=True, reason=_ORDER1_STATIC_RULE)),
-    2,
-]
-
-
 @pytest.mark.parametrize(
     "tilt",
     [
@@ -131,7 +118,7 @@ def test_stable_cone_order1_max_speed_is_physical(tilt):
     assert grid.at_node["mass_flow__max_speed"].max() < math.sqrt(2.0 * G * 2.0)
 
 
-@pytest.mark.parametrize("order", ORDERS_WITH_ORDER1_STATIC_RULE)
+@pytest.mark.parametrize("order", [1, 2])
 def test_frictionless_single_cell_column_collapses(order):
     """phi_bed = 0 (shallow water): a 1 m column one cell wide on flat ground
     must spread. Measured: bit-for-bit unchanged after 1 s, is_at_rest True
@@ -329,7 +316,7 @@ def test_steep_cone_max_speed_is_physical(order):
     assert grid.at_node["mass_flow__max_speed"].max() < 2.0 * math.sqrt(G * H.max())
 
 
-@pytest.mark.parametrize("order", ORDERS_WITH_ORDER1_STATIC_RULE)
+@pytest.mark.parametrize("order", [1, 2])
 def test_vertical_walled_block_steeper_than_phi_collapses(order):
     """A 4 x 4-cell block 1.5 m high with vertical sides on 1 m cells, phi = 20:
     even the centred slope across its edge cells, H / (2 dx) = 0.75, is twice

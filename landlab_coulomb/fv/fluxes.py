@@ -60,6 +60,24 @@ def held_at_rest(dry, other_dry, riemann, own, coulomb, gravity, thickness, spac
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def below_repose(rise, spacing, coulomb_low, coulomb_high):
+    """Whether the free surface between two wet cells at rest, rising by
+    ``rise`` over ``spacing``, is no steeper than either cell's effective
+    friction coefficient ``(1 - lambda) tan(phi_bed)``: the static limit of
+    (39) with ``k = 1``, ``|grad eta| <= (1 - lambda) tan(phi_bed)``, which
+    friction holds whatever the thicknesses.
+
+    Examples
+    --------
+    >>> below_repose(-0.3, 1.0, 0.7, 0.7)  # a plateau and its 1 cm rim
+    True
+    >>> below_repose(-0.3, 0.25, 0.7, 0.7)
+    False
+    """
+    return abs(rise) <= spacing * min(coulomb_low, coulomb_high)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def _upwind_scalars(
     face_tangential, face_scalars, tangential, tangential_slope, scalars,
     scalar_slopes, direction, half, mass, from_low, r, c, rr, cr,
@@ -158,6 +176,26 @@ def face_fluxes(
                 dry_r = not is_wet(thickness[rr, cr], dry_thickness)
                 own_l = hydrostatic_pressure(g_l, h_l)
                 own_r = hydrostatic_pressure(g_r, h_r)
+                rise = (bed[rr, cr] + thickness[rr, cr]) - (bed[r, c] + thickness[r, c])
+                if (
+                    static_l and static_r and not (dry_l or dry_r)
+                    and below_repose(rise, spacing, coulomb[r, c], coulomb[rr, cr])
+                ):  # fmt: skip
+                    # A pile at rest below its repose slope stays at rest: no
+                    # mass crosses, and each side feels its own pressure (at
+                    # first order with its half of g_0 H grad(eta), which
+                    # order 2 has in the bed force;
+                    # docs/decisions/pile-below-repose.md).
+                    face_mass[r, c] = 0.0
+                    face_low[r, c] = own_l
+                    face_high[r, c] = own_r
+                    if order == 1:
+                        face_low[r, c] += 0.5 * g_l * thickness[r, c] * rise
+                        face_high[r, c] -= 0.5 * g_r * thickness[rr, cr] * rise
+                    face_tangential[r, c] = 0.0
+                    for k in range(face_scalars.shape[0]):
+                        face_scalars[k, r, c] = 0.0
+                    continue
                 holds_l = static_l and held_at_rest(
                     dry_l, dry_r, left, own_l, coulomb[r, c], g_l, thickness[r, c],
                     spacing,
@@ -166,10 +204,8 @@ def face_fluxes(
                     dry_r, dry_l, right, own_r, coulomb[rr, cr], g_r,
                     thickness[rr, cr], spacing,
                 )  # fmt: skip
-                # Static-interface rule; at first order, whose Riemann pressure
-                # overloads thin rims, no mass crosses any face between two
-                # cells at rest (docs/decisions/static-face-rule.md).
-                if static_l and static_r and (order == 1 or (holds_l and holds_r)):
+                # Static-interface rule (docs/decisions/static-face-rule.md).
+                if holds_l and holds_r:
                     mass = 0.0
                 if holds_l and holds_r:
                     if order == 2:

@@ -1,0 +1,76 @@
+"""Memory per raster cell of CoulombMixtureFlow: peak resident memory of a fully
+wet n x n scene through construction and one step, less that of the empty
+interpreter with the same imports, over the number of cells.
+
+Each closure runs in its own process (peak RSS only grows). Writes
+``benchmarks/results/memory.json``. Run: ``python benchmarks/memory.py [n]``;
+``--package DIR`` measures another copy of the package (e.g. an older commit
+checked out in DIR) side by side.
+"""
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+RESULTS = Path(__file__).resolve().parent / "results"
+
+_CHILD = """
+import resource, sys
+import numpy as np
+from landlab import RasterModelGrid
+from landlab_coulomb import CoulombMixtureFlow
+n, closure = int(sys.argv[1]), sys.argv[2]
+def peak():
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024.0
+grid = RasterModelGrid((8, 8))
+grid.add_zeros("topographic__elevation", at="node")
+grid.add_ones("mass_flow__thickness", at="node")
+CoulombMixtureFlow(grid, earth_pressure=closure).run_one_step(0.01)  # compiled
+base = peak()
+grid = RasterModelGrid((n, n))
+x = grid.x_of_node
+grid.add_field("topographic__elevation", 0.05 * x + np.sin(x / 20.0), at="node")
+grid.add_field("mass_flow__thickness", 1.0 + 0.5 * np.cos(x / 30.0), at="node")
+grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
+flow = CoulombMixtureFlow(
+    grid, earth_pressure=closure, pore_pressure_ratio=0.3, hydraulic_diffusivity=1e-3
+)
+flow.run_one_step(flow.calc_time_step())
+print((peak() - base) / (n * n))
+"""
+
+
+def measure(n, closure, package=None):
+    env = dict(os.environ)
+    if package:
+        env["PYTHONPATH"] = str(package)
+    out = subprocess.run(
+        [sys.executable, "-c", _CHILD, str(n), closure],
+        check=True, capture_output=True, text=True, env=env,
+    )  # fmt: skip
+    return float(out.stdout.split()[-1])
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("n", nargs="?", type=int, default=1024)
+    parser.add_argument("--package", help="directory holding another landlab_coulomb")
+    args = parser.parse_args()
+    result = {"n": args.n, "bytes_per_cell": {}}
+    for closure in ("coulomb", "hydrostatic"):
+        result["bytes_per_cell"][closure] = measure(args.n, closure)
+        if args.package:
+            result.setdefault("bytes_per_cell_other", {})[closure] = measure(
+                args.n, closure, args.package
+            )
+    print(json.dumps(result, indent=1))
+    if not args.package:
+        RESULTS.mkdir(exist_ok=True)
+        (RESULTS / "memory.json").write_text(json.dumps(result, indent=1) + "\n")
+
+
+if __name__ == "__main__":
+    main()
