@@ -34,3 +34,22 @@ def test_readme_example(capsys):
     gained = (grid.at_node["topographic__elevation"] - before).sum() * 25.0
     assert abs(gained - released) < 1e-9 * released
     assert not grid.at_node["mass_flow__thickness"].any()
+
+
+def test_readme_source_area_example():
+    """The screening example: what was released is what the flow carries, it
+    comes to rest on the grid, and the soil balance holds after deposit()."""
+    code = re.findall(r"```python\n(.*?)```", README.read_text(), re.S)[1]
+    namespace = {}
+    exec(compile(code, str(README), "exec"), namespace)
+    grid, flow, released = namespace["grid"], namespace["flow"], namespace["released"]
+    assert released > 500.0
+    assert flow.time < 600.0  # run_until_rest stopped at rest (deposit() then resets)
+    assert flow.outflow_volume == 0.0
+    at = grid.at_node
+    assert np.allclose(
+        at["bedrock__elevation"] + at["soil__depth"], at["topographic__elevation"],
+        rtol=0, atol=1e-12,
+    )  # fmt: skip
+    soil_volume = at["soil__depth"].sum() * 25.0
+    assert abs(soil_volume - 2.0 * 25.0 * grid.number_of_nodes) < 1e-9 * soil_volume
