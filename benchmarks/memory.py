@@ -1,6 +1,7 @@
-"""Memory per raster cell of CoulombMixtureFlow: peak resident memory of a fully
-wet n x n scene through construction and one step, less that of the empty
-interpreter with the same imports, over the number of cells.
+"""Memory per raster cell of CoulombMixtureFlow: the growth of peak resident
+memory through construction and one step on a fully wet n x n scene, over the
+number of cells. The grid and its input fields are built (and touched) before
+the baseline is read, so the figure is the component's own.
 
 Each closure runs in its own process (peak RSS only grows). Writes
 ``benchmarks/results/memory.json``. Run: ``python benchmarks/memory.py [n]``;
@@ -29,12 +30,13 @@ grid = RasterModelGrid((8, 8))
 grid.add_zeros("topographic__elevation", at="node")
 grid.add_ones("mass_flow__thickness", at="node")
 CoulombMixtureFlow(grid, earth_pressure=closure).run_one_step(0.01)  # compiled
-base = peak()
 grid = RasterModelGrid((n, n))
 x = grid.x_of_node
 grid.add_field("topographic__elevation", 0.05 * x + np.sin(x / 20.0), at="node")
 grid.add_field("mass_flow__thickness", 1.0 + 0.5 * np.cos(x / 30.0), at="node")
 grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
+grid.core_nodes, grid.boundary_nodes, grid.status_at_node.sum()
+base = peak()
 flow = CoulombMixtureFlow(
     grid, earth_pressure=closure, pore_pressure_ratio=0.3, hydraulic_diffusivity=1e-3
 )

@@ -18,6 +18,8 @@ MODULES = (
     "landlab_coulomb.scaling",
     "landlab_coulomb.scenes",
     "landlab_coulomb.source_area_screener",
+    "landlab_coulomb.scoring",
+    "landlab_coulomb.landscape",
     "landlab_coulomb.cli",
     "landlab_coulomb.stepper",
     "landlab_coulomb.backends",

@@ -58,6 +58,7 @@ terrain stability mapping. 8th Congress of the International Association of
 Engineering Geology, Vancouver (the steady-state wetness index).
 """
 
+import inspect
 import math
 import time as _clock
 
@@ -277,7 +278,7 @@ def relative_wetness(grid, recharge_over_transmissivity, storm_scale=1.0):
     >>> grid = RasterModelGrid((3, 3), xy_spacing=10.0)
     >>> _ = grid.add_full("drainage_area", 500.0, at="node")
     >>> _ = grid.add_full("topographic__steepest_slope", 0.75, at="node")
-    >>> relative_wetness(grid, 0.003)[4]  # 0.003 * 500 / (10 * 0.6)
+    >>> float(relative_wetness(grid, 0.003)[4])  # 0.003 * 500 / (10 * 0.6)
     0.25
     """
     ratio = _non_negative(
@@ -377,15 +378,26 @@ class DebrisFlowLandscape:
 
     Examples
     --------
-    Two centuries on a small valley with a storm every 100 years (this
-    compiles the flow's kernels on first use, which takes minutes; later runs
-    read them from the numba cache):
+    Two centuries on a small valley with a storm every 100 years (the flow's
+    kernels are compiled on first use, which takes minutes; later runs read
+    them from the numba cache):
 
     >>> grid = initial_landscape(shape=(12, 9))
     >>> model = DebrisFlowLandscape(grid, event_interval=100.0)
-    >>> model.run(200.0, dt=50.0)  # doctest: +SKIP
-    >>> model.records.sizes["event"]  # doctest: +SKIP
-    2
+    >>> model.run(200.0, dt=50.0)
+    >>> records = model.records
+    >>> records.sizes["event"], records["time"].values.tolist()
+    (2, [100.0, 200.0])
+    >>> budget = model.budgets[0]
+    >>> bool(abs(budget["event_error"]) < 1e-9 * budget["soil_before"])
+    True
+
+    References
+    ----------
+    Iverson & Denlinger (2001) for the flow and the screening; Shobe et al.
+    (2017), SPACE; Campforts et al. (2020), BedrockLandslider; Keck et al.
+    (2024), MassWastingRunout; Pack et al. (1998), the wetness index. Full
+    entries in the module docstring.
     """
 
     def __init__(
@@ -456,6 +468,45 @@ class DebrisFlowLandscape:
         self._keep_maps = bool(keep_maps)
         self._rng = np.random.default_rng(seed)
 
+        from landlab.components import BedrockLandslider, PriorityFloodFlowRouter
+
+        # Every option is checked before the grid gets a field.
+        options = {
+            "eroder": _merged(
+                ERODER_DEFAULTS,
+                eroder_parameters,
+                "eroder_parameters",
+                SpaceLargeScaleEroder,
+            ),
+            "weatherer": _merged(
+                WEATHERER_DEFAULTS,
+                weatherer_parameters,
+                "weatherer_parameters",
+                ExponentialWeatherer,
+            ),
+            "diffuser": _merged(
+                DIFFUSER_DEFAULTS,
+                diffuser_parameters,
+                "diffuser_parameters",
+                DepthDependentDiffuser,
+            ),
+            "screener": _merged(
+                SCREENER_DEFAULTS,
+                screener_parameters,
+                "screener_parameters",
+                SourceAreaScreener,
+            ),
+            "landslider": _merged(
+                BEDROCK_LANDSLIDER_DEFAULTS,
+                landslider_parameters,
+                "landslider_parameters",
+                BedrockLandslider,
+            ),
+            "flow": _merged(
+                FLOW_DEFAULTS, flow_parameters, "flow_parameters", CoulombMixtureFlow
+            ),
+        }
+
         if "mass_flow__thickness" not in at_node:
             grid.add_zeros("mass_flow__thickness", at="node", units="m")
         if "soil__relative_wetness" not in at_node:
@@ -468,8 +519,6 @@ class DebrisFlowLandscape:
                 depression_finder="DepressionFinderAndRouter",
             )
         else:
-            from landlab.components import PriorityFloodFlowRouter
-
             self._router = PriorityFloodFlowRouter(
                 grid,
                 flow_metric="D8",
@@ -479,37 +528,16 @@ class DebrisFlowLandscape:
                 suppress_out=True,
             )
         self._router.run_one_step()
-        self._eroder = SpaceLargeScaleEroder(
-            grid, **_merged(ERODER_DEFAULTS, eroder_parameters, "eroder_parameters")
-        )
-        self._weatherer = ExponentialWeatherer(
-            grid,
-            **_merged(WEATHERER_DEFAULTS, weatherer_parameters, "weatherer_parameters"),
-        )
-        self._diffuser = DepthDependentDiffuser(
-            grid,
-            **_merged(DIFFUSER_DEFAULTS, diffuser_parameters, "diffuser_parameters"),
-        )
+        self._eroder = SpaceLargeScaleEroder(grid, **options["eroder"])
+        self._weatherer = ExponentialWeatherer(grid, **options["weatherer"])
+        self._diffuser = DepthDependentDiffuser(grid, **options["diffuser"])
         self._screener = SourceAreaScreener(
-            grid,
-            relative_wetness="soil__relative_wetness",
-            **_merged(SCREENER_DEFAULTS, screener_parameters, "screener_parameters"),
+            grid, relative_wetness="soil__relative_wetness", **options["screener"]
         )
         self._landslider = None
         if trigger == "bedrock_landslider":
-            from landlab.components import BedrockLandslider
-
-            self._landslider = BedrockLandslider(
-                grid,
-                **_merged(
-                    BEDROCK_LANDSLIDER_DEFAULTS,
-                    landslider_parameters,
-                    "landslider_parameters",
-                ),
-            )
-        self._flow = CoulombMixtureFlow(
-            grid, **_merged(FLOW_DEFAULTS, flow_parameters, "flow_parameters")
-        )
+            self._landslider = BedrockLandslider(grid, **options["landslider"])
+        self._flow = CoulombMixtureFlow(grid, **options["flow"])
 
         self._time = 0.0
         self._next_event = self._event_interval
@@ -919,12 +947,17 @@ def _volume_change(soil, soil_before, bedrock, bedrock_before, core, cell_area):
     return float(change[core].sum()) * cell_area
 
 
-def _merged(defaults, given, name):
-    """``defaults`` updated with ``given`` (the component checks the values)."""
+def _merged(defaults, given, name, component):
+    """``defaults`` updated with ``given``; a key that ``component`` does not
+    take raises a ValueError naming ``name`` (the component checks values)."""
     if given is None:
         return dict(defaults)
     if not isinstance(given, dict):
         raise ValueError(f"{name}: must be a dict of keyword arguments, not {given!r}")
+    accepted = inspect.signature(component.__init__).parameters
+    for key in given:
+        if key not in accepted or key in ("self", "grid"):
+            raise ValueError(f"{name}: {component.__name__} has no parameter {key!r}")
     return {**defaults, **given}
 
 

@@ -647,17 +647,16 @@ class SourceAreaScreener(Component):
         (a release can undercut its neighbours).
 
         The basal ``lambda`` of the moved material is kept in
-        :attr:`released_pore_pressure_ratio`. Through the fields alone, a
-        ``CoulombMixtureFlow`` already running on the grid takes the added mass
-        at its own ``pore_pressure_ratio`` (its rule for mass added without a
-        pressure).
+        :attr:`released_pore_pressure_ratio`. Given a ``flow``, the material
+        goes to it through its ``add_release`` with that ``lambda``; through the
+        fields alone, a ``CoulombMixtureFlow`` already running on the grid
+        would take the added mass at its own ``pore_pressure_ratio`` (its rule
+        for mass added without a pressure).
 
         Parameters
         ----------
         flow : CoulombMixtureFlow, optional
-            The flow component the material is released to. It must run on
-            this grid; it reads the new thickness from the fields at its next
-            call.
+            The flow component the material is released to, on this grid.
 
         Returns
         -------
@@ -699,12 +698,17 @@ class SourceAreaScreener(Component):
                 at="node",
                 units=self._info["mass_flow__thickness"]["units"],
             )
-        at_node["mass_flow__thickness"][core] += moved
-        soil[core] = new_soil
-        z[core] = new_z
         self._released_thickness = np.zeros(self._grid.number_of_nodes)
         self._released_thickness[core] = moved
         self._released_ratio = np.where(core, self._release_ratio, 0.0)
+        soil[core] = new_soil
+        z[core] = new_z
+        if flow is None:
+            at_node["mass_flow__thickness"][core] += moved
+        else:
+            flow.add_release(
+                self._released_thickness, pore_pressure_ratio=self._released_ratio
+            )
         return float(moved.sum()) * self._dx * self._dy
 
     pore_pressure_ratio_from_water_table = staticmethod(

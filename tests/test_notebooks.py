@@ -16,7 +16,11 @@ nbclient = pytest.importorskip("nbclient")
 pytest.importorskip("ipykernel")
 
 NOTEBOOK_DIR = Path(__file__).resolve().parent.parent / "notebooks"
-NOTEBOOKS = ["quickstart.ipynb", "coulomb_mixture_theory.ipynb"]
+NOTEBOOKS = [
+    "quickstart.ipynb",
+    "coulomb_mixture_theory.ipynb",
+    "landscape_with_debris_flows.ipynb",
+]
 CELL_TIMEOUT = 300  # s per cell
 
 

@@ -684,12 +684,34 @@ def test_release_creates_the_flow_field_and_checks_the_flow_grid():
     with pytest.raises(ValueError, match="flow"):
         screener.release(flow)
     _assert_unchanged(grid, before)
-    flow.grid = grid
-    volume = screener.release(flow)
+    volume = screener.release()
     core = grid.core_nodes
     assert volume == pytest.approx(1.5 * core.size * grid.dx * grid.dy, rel=1e-14)
     np.testing.assert_array_equal(grid.at_node["mass_flow__thickness"][core], 1.5)
     np.testing.assert_array_equal(grid.at_node["soil__depth"][core], 0.0)
+
+
+def test_release_to_a_flow_carries_the_screened_pore_pressure():
+    """release(flow) hands the material to the flow with the screener's lambda
+    (through add_release), not the flow's own kappa."""
+    from landlab_coulomb import CoulombMixtureFlow
+
+    grid, _ = _plane(40.0, 0.0)
+    grid.add_zeros("mass_flow__thickness", at="node")
+    flow = CoulombMixtureFlow(grid, bed_friction_angle=30.0, pore_pressure_ratio=0.1)
+    screener = SourceAreaScreener(
+        grid, bed_friction_angle=30.0, pore_pressure_ratio=0.3
+    )
+    volume = screener.release(flow)
+    core = grid.core_nodes
+    h = grid.at_node["mass_flow__thickness"][core]
+    assert volume == pytest.approx(h.sum() * grid.dx * grid.dy, rel=1e-14)
+    assert h.min() > 0.0
+    cos2 = np.cos(np.radians(40.0)) ** 2
+    p = grid.at_node["mass_flow__basal_pore_pressure"][core]
+    interior = np.isin(core, grid.core_nodes.reshape(grid.cell_grid_shape)[1:-1, 1:-1])
+    ratio = p[interior] / (2000.0 * 9.80665 * cos2 * h[interior])
+    np.testing.assert_allclose(ratio, 0.3, rtol=1e-12)
 
 
 def test_released_area_is_stable_when_screened_again():
