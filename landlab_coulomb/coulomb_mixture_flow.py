@@ -432,8 +432,16 @@ class CoulombMixtureFlow(Component):
 
     @property
     def time(self):
-        """Simulated seconds since the component was made."""
+        """Simulated seconds since the component was made; settable (s, >= 0),
+        e.g. to the saved time of a run that a new component continues from
+        its fields."""
         return self._stepper.time
+
+    @time.setter
+    def time(self, value):
+        self._stepper.time = checked_number(
+            value, "time", "[0, inf) s", lambda x: x >= 0.0
+        )
 
     @property
     def volume(self):
@@ -759,8 +767,9 @@ class CoulombMixtureFlow(Component):
         fraction = drained_fraction(age[given], self._first_term)
         drained = fraction > 0.0
         observed = np.minimum(pressure[given] / sigma0[given], 1.0)
+        # Fully drained (the fraction underflows): nothing is left to drain.
         ratio[given] = np.where(
-            drained, observed / np.where(drained, fraction, 1.0), self._kappa[given]
+            drained, observed / np.where(drained, fraction, 1.0), 0.0
         )
         added = wet & ~edited
         if np.any(added):
@@ -850,5 +859,26 @@ class CoulombMixtureFlow(Component):
         self._sync_from_fields()
         elapsed, touched = self._stepper.advance(duration, stop_at_rest)
         self._write_pore_pressure(touched)
+        self._read_back_pore_pressure(touched)
         self._remember_fields()
         return elapsed
+
+    def _read_back_pore_pressure(self, box):
+        """Take the pore-pressure state of the box back from the fields just
+        written, as a component rebuilt from them would, so that a restart from
+        saved fields continues to round-off (``docs/decisions/restart.md``)."""
+        r0, r1, c0, c1 = box
+        stepper = self._stepper
+        if r1 <= r0 or stepper.scalar_count == 0:
+            return
+        at_node = self._grid.at_node
+        cells = np.zeros(self._shape, dtype=bool)
+        cells[r0:r1, c0:c1] = self._kinds[r0:r1, c0:c1] == CORE
+        pressure = at_node["mass_flow__basal_pore_pressure"].reshape(self._shape)
+        given = cells & (pressure > 0.0)
+        if stepper.scalar_count == 2:
+            given |= cells & (at_node[_AGE_FIELD].reshape(self._shape) > 0.0)
+        if np.any(given):
+            self._read_pore_pressure(given, given)
+            if stepper.looped:
+                stepper.copy_to_ghosts(stepper.scalars)

@@ -140,12 +140,15 @@ def test_local_pore_pressure_edit_stays_local():
     assert p[edited] != pytest.approx(q[edited], rel=1e-6)
 
 
-def test_restart_from_fields_keeps_the_drainage_state():
-    """Item 6: a component rebuilt from all saved fields continues drainage
-    where it was (before: H differed by 4.7 cm, p_bed was 1.03 kPa where the
-    uninterrupted run had about 4 Pa). Measured after: H within 8e-7 m, p_bed
-    within 0.012 Pa of 11 kPa. Not yet round-off: where a film has drained
-    completely, its undrained reference pressure is not in the fields."""
+@pytest.mark.parametrize("earth_pressure", ["coulomb", "hydrostatic"])
+def test_restart_from_fields_continues_to_round_off(earth_pressure):
+    """Item 6: a component rebuilt from all saved fields, every term on (pore
+    pressure that drains, drag and lateral viscosity, curvature), continues
+    as the same component does with the same call boundaries. Before: H
+    differed by 4.7 cm and p_bed was 1.03 kPa where the uninterrupted run had
+    about 4 Pa; after keeping the drainage age in a field, still 8e-7 m. Now
+    each call takes its pore-pressure state back from the fields it wrote, so
+    the two runs are the same to the last bit (measured: 0 difference)."""
 
     def scene():
         grid = RasterModelGrid((10, 30), xy_spacing=1.0)
@@ -160,21 +163,26 @@ def test_restart_from_fields_keeps_the_drainage_state():
         bed_friction_angle=35.0,
         pore_pressure_ratio=0.7,
         hydraulic_diffusivity=1e-3,
-        earth_pressure="hydrostatic",
+        fluid_viscosity=0.05,
+        earth_pressure=earth_pressure,
     )
     grid = scene()
     flow = CoulombMixtureFlow(grid, **kwargs)
     flow.run_one_step(1.0)
     saved = {name: grid.at_node[name].copy() for name in grid.at_node}
+    saved_time = flow.time
     flow.run_one_step(1.0)
     restarted = RasterModelGrid((10, 30), xy_spacing=1.0)
     restarted.status_at_node[:] = grid.status_at_node
     for name, values in saved.items():
         restarted.add_field(name, values, at="node")
-    CoulombMixtureFlow(restarted, **kwargs).run_one_step(1.0)
-    for name in ("mass_flow__thickness", "mass_flow__basal_pore_pressure"):
+    again = CoulombMixtureFlow(restarted, **kwargs)
+    again.time = saved_time
+    again.run_one_step(1.0)
+    assert again.time == flow.time
+    for name in grid.at_node:
         a, b = grid.at_node[name], restarted.at_node[name]
-        assert np.abs(a - b).max() <= 1e-5 * np.abs(a).max(), name
+        assert np.abs(a - b).max() <= 1e-13 * max(np.abs(a).max(), 1.0), name
 
 
 def _deposit_at_rest():
