@@ -74,3 +74,25 @@ def test_closed_boundaries_is_validated():
     grid.add_zeros("mass_flow__thickness", at="node")
     with pytest.raises(ValueError, match="closed_boundaries"):
         CoulombMixtureFlow(grid, closed_boundaries="sticky")
+
+
+@pytest.mark.parametrize("film", [0.0, 1e-6, 1e-5, 1e-3])
+def test_cliff_beside_a_film_stands_as_on_dry_ground(film):
+    """Item 4 (a cliff depends on dry_thickness): a 0.5 m cliff with phi_bed =
+    45 (H / dx = 0.5 <= 2 tan(phi)) stands on dry ground and beside a film of
+    any thickness. The issue measured a slump to 0.457 m beside a 10 um film
+    on the landed solver; on this code it no longer reproduces (tried films of
+    1e-6 to 1e-4 m, cells of 1 and 0.3 m, both closures and orders), so this
+    guards it."""
+    grid = RasterModelGrid((3, 12), xy_spacing=1.0)
+    grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
+    grid.add_zeros("topographic__elevation", at="node")
+    h = grid.add_zeros("mass_flow__thickness", at="node")
+    core = grid.core_nodes
+    h[core] = np.where(grid.x_of_node[core] < 5.5, 0.5, film)
+    before = h.copy()
+    CoulombMixtureFlow(
+        grid, bed_friction_angle=45.0, earth_pressure="hydrostatic"
+    ).run_one_step(2.0)
+    cliff = core[grid.x_of_node[core] < 5.5]
+    assert np.array_equal(h[cliff], before[cliff])
