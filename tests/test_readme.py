@@ -53,3 +53,18 @@ def test_readme_source_area_example():
     )  # fmt: skip
     soil_volume = at["soil__depth"].sum() * 25.0
     assert abs(soil_volume - 2.0 * 25.0 * grid.number_of_nodes) < 1e-9 * soil_volume
+
+
+def test_readme_landscape_example():
+    """The landscape example: six storms in 300 years, and what each event
+    released is deposited or left through the outlet."""
+    code = re.findall(r"```python\n(.*?)```", README.read_text(), re.S)[2]
+    namespace = {}
+    exec(compile(code, str(README), "exec"), namespace)
+    records = namespace["records"]
+    assert records.sizes["event"] == 6
+    released = records["released_volume"].values
+    assert released.max() > 1000.0
+    gap = released - records["deposited_volume"].values
+    assert np.all(gap >= -1e-9 * released.max())
+    assert np.all(gap <= 1e-3 * released.max())
