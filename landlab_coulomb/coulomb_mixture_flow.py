@@ -41,6 +41,22 @@ _DIFFUSION_METHODS = ("series", "first_term")
 _TRANSPORT_MODES = ("pressure", "ratio")
 
 
+#: BibTeX of the paper, the ``_cite_as`` of the package's components.
+IVERSON_DENLINGER_2001 = """
+@article{iverson2001flow,
+  author = {Iverson, Richard M. and Denlinger, Roger P.},
+  title = {Flow of variably fluidized granular masses across three-dimensional
+    terrain: 1. Coulomb mixture theory},
+  journal = {Journal of Geophysical Research: Solid Earth},
+  volume = {106},
+  number = {B1},
+  pages = {537--552},
+  year = {2001},
+  doi = {10.1029/2000JB900329}
+}
+"""
+
+
 class CoulombMixtureFlow(Component):
     """Coulomb mixture flow of Iverson & Denlinger (2001) on a raster grid.
 
@@ -203,19 +219,7 @@ class CoulombMixtureFlow(Component):
 
     _unit_agnostic = False
 
-    _cite_as = """
-@article{iverson2001flow,
-  author = {Iverson, Richard M. and Denlinger, Roger P.},
-  title = {Flow of variably fluidized granular masses across three-dimensional
-    terrain: 1. Coulomb mixture theory},
-  journal = {Journal of Geophysical Research: Solid Earth},
-  volume = {106},
-  number = {B1},
-  pages = {537--552},
-  year = {2001},
-  doi = {10.1029/2000JB900329}
-}
-"""
+    _cite_as = IVERSON_DENLINGER_2001
 
     _info = {
         "topographic__elevation": {

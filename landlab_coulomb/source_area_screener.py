@@ -13,6 +13,7 @@ Only numpy is used: there is nothing to compile.
 import numpy as np
 from landlab import Component, FieldError, RasterModelGrid
 
+from .coulomb_mixture_flow import IVERSON_DENLINGER_2001
 from .parameters import (
     DENOMINATOR_FLOOR,
     MAX_FRICTION_ANGLE,
@@ -367,19 +368,7 @@ class SourceAreaScreener(Component):
 
     _unit_agnostic = False
 
-    _cite_as = """
-@article{iverson2001flow,
-  author = {Iverson, Richard M. and Denlinger, Roger P.},
-  title = {Flow of variably fluidized granular masses across three-dimensional
-    terrain: 1. Coulomb mixture theory},
-  journal = {Journal of Geophysical Research: Solid Earth},
-  volume = {106},
-  number = {B1},
-  pages = {537--552},
-  year = {2001},
-  doi = {10.1029/2000JB900329}
-}
-"""
+    _cite_as = IVERSON_DENLINGER_2001
 
     _info = {
         "topographic__elevation": {
