@@ -109,7 +109,7 @@ def test_name_citation_and_registry():
     grid.add_zeros("soil__depth", at="node")
     SourceAreaScreener(grid)
     assert "SourceAreaScreener" in registry.registered
-    assert "Coulomb mixture theory" in registry.format_citations()
+    assert "Coulomb mixture theory" in registry.format_citation(SourceAreaScreener)
 
 
 def test_instantiate_on_grid_of_zeros_outputs_created():
