@@ -1,7 +1,8 @@
 """Memory per raster cell of CoulombMixtureFlow: the growth of peak resident
 memory through construction and one step on a fully wet n x n scene, over the
 number of cells. The grid and its input fields are built (and touched) before
-the baseline is read, so the figure is the component's own.
+the baseline is read, so the figure is the component's own; also the bytes of
+the arrays the component and its stepper hold, beyond the grid's fields.
 
 Each closure runs in its own process (peak RSS only grows). Writes
 ``benchmarks/results/memory.json``. Run: ``python benchmarks/memory.py [n]``;
@@ -41,7 +42,20 @@ flow = CoulombMixtureFlow(
     grid, earth_pressure=closure, pore_pressure_ratio=0.3, hydraulic_diffusivity=1e-3
 )
 flow.run_one_step(flow.calc_time_step())
-print((peak() - base) / (n * n))
+growth = (peak() - base) / (n * n)
+seen = set()
+def allocated(obj):
+    if isinstance(obj, np.ndarray):
+        owner = obj if obj.base is None else obj.base
+        if id(owner) in seen or owner.strides == (0,) * owner.ndim:
+            return 0
+        seen.add(id(owner))
+        return owner.nbytes
+    return sum(allocated(item) for item in obj) if isinstance(obj, tuple) else 0
+for name in grid.at_node:
+    allocated(grid.at_node[name])
+arrays = sum(allocated(v) for o in (flow, flow._stepper) for v in vars(o).values())
+print(growth, arrays / (n * n))
 """
 
 
@@ -53,7 +67,8 @@ def measure(n, closure, package=None):
         [sys.executable, "-c", _CHILD, str(n), closure],
         check=True, capture_output=True, text=True, env=env,
     )  # fmt: skip
-    return float(out.stdout.split()[-1])
+    growth, arrays = (float(word) for word in out.stdout.split()[-2:])
+    return {"peak_rss_growth": growth, "component_arrays": arrays}
 
 
 def main():
