@@ -410,6 +410,17 @@ class CoulombMixtureFlow(Component):
             internal_stress=coulomb,
             backend=backend,
         )
+        stepper = self._stepper
+        interior = np.zeros(self._shape, dtype=bool)
+        interior[1:-1, 1:-1] = self._kinds[1:-1, 1:-1] == CLOSED
+        if stepper.looped and np.any(interior.reshape(-1)[stepper.twin]):
+            # The ghost would be a copy of a wall
+            # (docs/decisions/looped-ghost-copies.md).
+            raise ValueError(
+                "status_at_node: a closed interior node lies on a row or column "
+                "that a looped boundary copies (column 1 or ncols - 2, row 1 or "
+                "nrows - 2); close it elsewhere or do not loop that axis"
+            )
         self._first_term = pore_pressure_diffusion == "first_term"
         self._allocate()
         self._check_fields()

@@ -453,3 +453,20 @@ def test_cone_below_repose_on_a_tilted_plane_stays_static(earth_pressure, order)
     assert np.array_equal(h, before), np.abs(h - before).max()
     assert flow.is_at_rest
     assert np.array_equal(z, grid.at_node["topographic__elevation"])
+
+
+def test_closed_node_copied_by_a_looped_boundary_is_refused():
+    """Found by the property tests: on a looped grid, a closed node on a row
+    that the looped ghost row copies lost 0.57 % of the volume in 1 s at order
+    1. Such a grid is now refused, fields untouched."""
+    grid = RasterModelGrid((8, 8))
+    grid.set_looped_boundaries(True, False)  # top and bottom
+    grid.status_at_node[grid.grid_coords_to_node_id(1, 3)] = grid.BC_NODE_IS_CLOSED
+    grid.add_zeros("topographic__elevation", at="node")
+    h = grid.add_zeros("mass_flow__thickness", at="node")
+    h[grid.core_nodes] = 1.0
+    before = h.copy()
+    with pytest.raises(ValueError, match="looped boundary copies"):
+        CoulombMixtureFlow(grid)
+    assert np.array_equal(h, before)
+    assert "mass_flow__x_velocity" not in grid.at_node
