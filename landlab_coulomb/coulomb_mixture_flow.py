@@ -779,13 +779,7 @@ class CoulombMixtureFlow(Component):
         # A pressure of 0 under mass that has not drained means "not given".
         given = wet & edited & ((pressure > 0.0) | (age > 0.0))
         ratio = np.where(wet & edited, self._kappa, 0.0)
-        fraction = drained_fraction(age[given], self._first_term)
-        drained = fraction > 0.0
-        observed = np.minimum(pressure[given] / sigma0[given], 1.0)
-        # Fully drained (the fraction underflows): nothing is left to drain.
-        ratio[given] = np.where(
-            drained, observed / np.where(drained, fraction, 1.0), 0.0
-        )
+        ratio[given] = self._undrained_ratio(pressure[given], age[given], sigma0[given])
         added = wet & ~edited
         if np.any(added):
             old = self._written_thickness[added]
@@ -798,6 +792,15 @@ class CoulombMixtureFlow(Component):
         stepper.scalars[1][cells] = np.where(given, age, 0.0)[cells]
         if stepper.scalar_count == 0 and np.any(stepper.scalars[0] > 0.0):
             stepper.set_scalar_count(2 if self._parameters.diffusivity > 0.0 else 1)
+
+    def _undrained_ratio(self, pressure, age, sigma0):
+        """The undrained lambda that p_bed = ``pressure`` stands for after
+        drainage age ``age`` (arrays, sigma_0 > 0)."""
+        fraction = drained_fraction(age, self._first_term)
+        drained = fraction > 0.0
+        observed = np.minimum(pressure / sigma0, 1.0)
+        # Fully drained (the fraction underflows): nothing is left to drain.
+        return np.where(drained, observed / np.where(drained, fraction, 1.0), 0.0)
 
     def _write_pore_pressure(self, box):
         """p_bed = lambda sigma_0 (and the drainage age) on the box (rows r0:r1,
@@ -819,7 +822,17 @@ class CoulombMixtureFlow(Component):
                 stepper.thickness,
             )  # fmt: skip
             ratio = np.where(core, coefficients.pore_pressure_ratio[window], 0.0)
-            pressure[window] = np.where(core, (ratio * sigma0[window]), 0.0)
+            new = np.where(core, ratio * sigma0[window], 0.0)
+            # Where the field already stands for the state, it stays bit for
+            # bit (docs/decisions/restart.md).
+            kept = core & (sigma0[window] > 0.0)
+            old, s0 = pressure[window][kept], sigma0[window][kept]
+            age = stepper.scalars[1][window][kept] if stepper.scalar_count == 2 else 0.0
+            value = self._undrained_ratio(old, np.broadcast_to(age, old.shape), s0)
+            if self._parameters.pressure_mode:
+                value = value * s0
+            new[kept] = np.where(value == stepper.scalars[0][window][kept], old, new[kept])
+            pressure[window] = new
             self._written_ratio[window] = ratio
         else:
             pressure[window][core] = 0.0

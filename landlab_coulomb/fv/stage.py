@@ -190,12 +190,23 @@ def explicit_update(
 
             # Pore pressure moves with the material (59) and drains (63).
             for k in range(ns):
-                content = h_in * state_in.scalars[k, r, c] - dt * (
+                s_in = state_in.scalars[k, r, c]
+                content = h_in * s_in - dt * (
                     scalar_flux_divergence(faces_x, faces_y, limiter, k, r, c, dx, dy)
                 )
                 content = add_scalar(sources, k, r, c, dt, content)
-                total = a0 * h_base * base.scalars[k, r, c] + a1 * content
-                value = total / h_out if h_out > 0.0 else 0.0
+                if (
+                    content == h_in * s_in
+                    and h_out == h_in
+                    and h_base == h_in
+                    and base.scalars[k, r, c] == s_in
+                ):
+                    # Nothing came or went: the value stays bit for bit (a
+                    # pile at rest keeps its pore pressure).
+                    value = s_in
+                else:
+                    total = a0 * h_base * base.scalars[k, r, c] + a1 * content
+                    value = total / h_out if h_out > 0.0 else 0.0
                 if k == 0:
                     value, clipped = clipped_pore_pressure(
                         value, g0, h_out, parameters.pressure_mode, parameters.density
