@@ -33,7 +33,7 @@ from landlab_coulomb.physics.internal_stress import (
 @njit(cache=True, parallel=True, error_model="numpy")
 def explicit_switch_pass(
     direction, thickness, coefficients, kinds, materials, geometry, velocity,
-    start_velocity, memory, dt, dry_thickness, spacing, region,
+    other, start_velocity, memory, dt, dry_thickness, spacing, region,
 ):  # fmt: skip
     """Earth pressure along the chains of one direction, each face at the bound
     that the sign of its strain in ``start_velocity`` selects (0 if none)."""
@@ -49,8 +49,8 @@ def explicit_switch_pass(
                 continue
             assemble_chain(
                 direction, False, line, start, position, thickness, coefficients,
-                kinds, materials, geometry, velocity, memory, dt, spacing, scratch,
-                False,
+                kinds, materials, geometry, velocity, other, memory, dt, spacing,
+                scratch, False,
             )  # fmt: skip
             n = position - start
             initial = scratch[SPARE, : n + 1]
@@ -63,8 +63,9 @@ def explicit_switch_pass(
                 else:
                     scratch[FORCE, f] = 0.0
             apply_chain_forces(
-                direction, False, line, start, position, velocity, memory, scratch
-            )
+                direction, False, line, start, position, velocity, other, memory,
+                scratch,
+            )  # fmt: skip
 
 
 class ExplicitSwitch(NumbaCPU):
@@ -72,13 +73,13 @@ class ExplicitSwitch(NumbaCPU):
 
     def earth_pressure_pass(
         self, direction, state_in, state_out, coefficients, kinds, materials,
-        geometry, memory, parameters, dt, region,
+        geometry, memory, parameters, dt, region, cross,
     ):  # fmt: skip
         velocity = (state_out.x_velocity, state_out.y_velocity)[direction]
         start = (state_in.x_velocity, state_in.y_velocity)[direction]
         explicit_switch_pass(
             direction, state_out.thickness, coefficients, kinds, materials,
-            geometry, velocity, start, memory, dt,
+            geometry, velocity, cross[1 - direction], start, memory, dt,
             parameters.dry_thickness, (parameters.dx, parameters.dy)[direction],
             region,
         )  # fmt: skip

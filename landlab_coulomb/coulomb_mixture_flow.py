@@ -800,7 +800,11 @@ class CoulombMixtureFlow(Component):
         drained = fraction > 0.0
         observed = np.minimum(pressure / sigma0, 1.0)
         # Fully drained (the fraction underflows): nothing is left to drain.
-        return np.where(drained, observed / np.where(drained, fraction, 1.0), 0.0)
+        # A pressure left above a nearly drained state reads as liquefied
+        # (the stage clips it to lambda = 1).
+        with np.errstate(over="ignore"):
+            ratio = observed / np.where(drained, fraction, 1.0)
+        return np.where(drained, ratio, 0.0)
 
     def _write_pore_pressure(self, box):
         """p_bed = lambda sigma_0 (and the drainage age) on the box (rows r0:r1,
@@ -831,7 +835,8 @@ class CoulombMixtureFlow(Component):
             value = self._undrained_ratio(old, np.broadcast_to(age, old.shape), s0)
             if self._parameters.pressure_mode:
                 value = value * s0
-            new[kept] = np.where(value == stepper.scalars[0][window][kept], old, new[kept])
+            same = (value == stepper.scalars[0][window][kept]) & (old <= s0)
+            new[kept] = np.where(same, old, new[kept])
             pressure[window] = new
             self._written_ratio[window] = ratio
         else:

@@ -219,7 +219,8 @@ def test_transposed_scene_is_exactly_transposed_without_curvature(
     """curvature=False: swapping x and y (z.T, H.T, u <-> v, boundaries
     transposed) gives the transposed answer bit for bit after 3 s (measured:
     max difference 0.0 at both orders and with both closures; order 2 still
-    flowing at ~3 m/s)."""
+    flowing at ~3 m/s). The outflow volume is a sum over rows in one scene and
+    over columns in the other, so it agrees to round-off, not bit for bit."""
     (g1, f1), (g2, f2) = _transposed_pair(
         bc, order, curvature=False, earth_pressure=earth_pressure
     )
@@ -231,7 +232,7 @@ def test_transposed_scene_is_exactly_transposed_without_curvature(
     np.testing.assert_array_equal(h1, h2.T)
     np.testing.assert_array_equal(u1, v2.T)
     np.testing.assert_array_equal(v1, u2.T)
-    assert f1.outflow_volume == f2.outflow_volume
+    assert f1.outflow_volume == pytest.approx(f2.outflow_volume, rel=1e-14, abs=0.0)
     assert h1.max() > 1.0
 
 

@@ -10,6 +10,7 @@ import pytest
 from landlab import RasterModelGrid
 
 from landlab_coulomb import CoulombMixtureFlow
+from landlab_coulomb import analytic as an
 
 L0, H0, T_END = 50.0, 5.0, 8.0
 
@@ -51,6 +52,47 @@ def cap_on_strip(zeta, delta, phi_int, closure, edges="looped", spacing=1.0, **k
     assert flow.unsettled_projection_count == 0
     core = grid.core_nodes
     return _moments(grid.at_node["mass_flow__thickness"][core], xi[core])
+
+
+def _cap_errors(zeta, delta, phi_int, closure, spacing=1.0):
+    """(L, centroid) of the cap at 8 s relative to the Savage-Hutter closed
+    form with K = k_act (Coulomb) or 1 (hydrostatic), minus 1."""
+    k = 1.0
+    if closure == "coulomb":
+        k = an.earth_pressure_coefficients(phi_int, delta)[0]
+    args = (T_END, L0, H0, zeta, delta, k)
+    length, centroid = cap_on_strip(zeta, delta, phi_int, closure, spacing=spacing)
+    return (
+        length / float(an.savage_hutter_cap_half_length(*args)) - 1.0,
+        centroid / float(an.savage_hutter_cap_centroid(*args)) - 1.0,
+    )
+
+
+@pytest.mark.parametrize(("zeta", "spacing"), [(35.0, 1.0), (45.0, 0.5)])
+def test_frictionless_cap_on_a_steep_slope(zeta, spacing):
+    """Item 1: the frictionless cap (phi_int = 30, k_act = 1/3) on 35 and 45
+    degree slopes, Coulomb closure. The deviatoric force now moves the velocity
+    through the inverse bed metric (docs/decisions/earth-pressure-metric.md);
+    before, it was 1/cos^2 too strong along the fall line: L -21.8 % (35) and
+    -20.6 % (45) at 8 s with 1 m cells. Measured now: +2.88 % at 35 (1 m
+    cells), +2.52 % at 45 (0.5 m; +3.60 % at 1 m, falling at first order);
+    centroid -0.21 % and +0.05 %. Bounds: 3 % and 1 %."""
+    length, centroid = _cap_errors(zeta, 0.0, 30.0, "coulomb", spacing)
+    assert abs(length) < 0.03
+    assert abs(centroid) < 0.01
+
+
+@pytest.mark.parametrize("closure", ["coulomb", "hydrostatic"])
+def test_cap_with_friction_at_35_degrees(closure):
+    """Item 2: the 35/20 deg cap (phi_int = 35; k_act = 0.520) with both
+    closures. Friction sees g cos^2(theta), not g_0, whose grad(H) loaded the
+    bed with the lateral pressure (docs/decisions/friction-normal-stress.md):
+    the hydrostatic cap spread as if K = 1.30, L +9.11 % at 8 s. Measured now
+    (1 m cells): L +1.61 % (Coulomb), +1.05 % (hydrostatic); centroid -0.32 %
+    and -0.36 %. Bounds: 2 % and 1 %."""
+    length, centroid = _cap_errors(35.0, 20.0, 35.0, closure)
+    assert abs(length) < 0.02
+    assert abs(centroid) < 0.01
 
 
 def test_closed_strip_moves_like_a_looped_strip():

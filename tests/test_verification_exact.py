@@ -447,19 +447,31 @@ def test_mangeney_gentle_slope_self_convergence():
 
 
 @pytest.mark.slow
-def test_mangeney_steep_slope_30_20():
-    """Mangeney dam break, theta = 30, delta = 20 deg, h0 = 20 m, t = 10 s, 1 m cells.
+@pytest.mark.parametrize(
+    ("theta", "l1_before", "l1_now"), [(30.0, 2.59, 0.505), (35.0, 3.08, 0.534)]
+)
+def test_mangeney_steep_slope(theta, l1_before, l1_now):
+    """Mangeney dam break, theta = 30 and 35, delta = 20 deg, h0 = 20 m,
+    t = 10 s, 1 m cells; window [x_A - 5, x_B + 5] ([-44.7, 356.3] m at 30).
 
-    Window [x_A - 5, x_B + 5] = [-44.7, 356.3] m.
-
-    DESIGN 2/5: the lake-balanced closure differs from Savage-Hutter by
-    O(|grad H| tan(theta)), about 2.8 % when converged. Measured L1: 2.394 % at
-    1 m cells (2.397 % at 0.5 m: converged to the closure, not to SH).
-    Bound: 4 % (``order=1`` gives 3.7 %: this case checks the closure's size,
-    the 10/5 deg case checks the scheme).
+    Measured L1: ``l1_now`` % (before g_0 followed Savage-Hutter at fronts,
+    docs/decisions/g0-at-fronts.md: ``l1_before`` %, and the frictionless
+    dam break at 30 deg got worse under refinement). Bound: 1 %.
     """
-    l1, _, _ = _mangeney_l1(30.0, 20.0, 20.0, 10.0, 1.0)
-    assert l1 <= 0.04
+    l1, _, _ = _mangeney_l1(theta, 20.0, 20.0, 10.0, 1.0)
+    assert l1 <= 0.01
+
+
+@pytest.mark.slow
+def test_frictionless_dam_break_on_a_slope_converges():
+    """The frictionless dam break on a 30 deg plane (h0 = 20 m, 10 s) converges
+    at first order like the flat one. Measured L1: 0.83, 0.44, 0.24 % at 2, 1
+    and 0.5 m cells (before docs/decisions/g0-at-fronts.md: 4.24, 5.13,
+    5.78 %, the front 60 m behind). Asserted: each refinement lowers L1 by a
+    factor above 1.6, and L1(0.5 m) < 0.3 %."""
+    e = [_mangeney_l1(30.0, 0.0, 20.0, 10.0, dxi)[0] for dxi in (2.0, 1.0, 0.5)]
+    assert e[0] > 1.6 * e[1] > 1.6 * 1.6 * e[2], e
+    assert e[2] < 0.003
 
 
 def _ritter_l1(dxi, h0=1.0, t_end=5.0):

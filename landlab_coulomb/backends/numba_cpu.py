@@ -1,5 +1,7 @@
 """The numba CPU kernel set: parallel over grid rows (``prange``), cached."""
 
+import numpy as np
+
 from ..fv.fluxes import face_fluxes
 from ..fv.positivity import draining_factors
 from ..fv.stage import basal_update, explicit_update, prepare_stage
@@ -27,24 +29,27 @@ class NumbaCPU:
 
     def earth_pressure_pass(
         self, direction, state_in, state_out, coefficients, kinds, materials,
-        geometry, memory, parameters, dt, region,
+        geometry, memory, parameters, dt, region, cross,
     ):  # fmt: skip
         """Earth pressure (24)/(25) on the velocity component normal to the
-        faces of ``direction``; returns the unsettled chains."""
+        faces of ``direction``, its bed-metric part on the other component
+        added to ``cross`` (one array per component); returns the unsettled
+        chains."""
         return _pass(
             direction, False, state_out, coefficients, kinds, materials, geometry,
-            memory, parameters, dt, region,
+            memory, parameters, dt, region, cross,
         )  # fmt: skip
 
     def transverse_shear_pass(
         self, direction, state_out, coefficients, kinds, materials, geometry,
-        memory, parameters, dt, region,
+        memory, parameters, dt, region, cross,
     ):  # fmt: skip
         """Transverse shear (30) on the velocity component tangential to the
-        faces of ``direction``; returns the unsettled chains."""
+        faces of ``direction`` (the metric part as in
+        :meth:`earth_pressure_pass`); returns the unsettled chains."""
         return _pass(
             direction, True, state_out, coefficients, kinds, materials, geometry,
-            memory, parameters, dt, region,
+            memory, parameters, dt, region, cross,
         )  # fmt: skip
 
     def internal_stresses(
@@ -52,31 +57,54 @@ class NumbaCPU:
         memories, parameters, region,
     ):  # fmt: skip
         """Earth pressure along rows and columns, then transverse shear, on the
-        trial velocity of ``state_out``; returns the unsettled chains."""
+        trial velocity of ``state_out``; returns the unsettled chains.
+
+        What the bed metric moves across components is added after both
+        directions, so that neither direction sees the other's first and a
+        transposed scene gets the transposed result
+        (``docs/decisions/earth-pressure-metric.md``).
+        """
+        shape = state_out.x_velocity.shape
+        if getattr(self, "_cross", None) is None or self._cross.shape[1:] != shape:
+            self._cross = np.zeros((2, *shape))
+        cross = self._cross
         unsettled = 0
         for direction in (0, 1):
             unsettled += self.earth_pressure_pass(
                 direction, state_in, state_out, coefficients, kinds, materials,
-                geometry, memories[direction], parameters, dt, region,
+                geometry, memories[direction], parameters, dt, region, cross,
             )  # fmt: skip
+        _add_cross(state_out, cross, region)
         for direction in (0, 1):
             unsettled += self.transverse_shear_pass(
                 direction, state_out, coefficients, kinds, materials, geometry,
-                memories[direction], parameters, dt, region,
+                memories[direction], parameters, dt, region, cross,
             )  # fmt: skip
+        _add_cross(state_out, cross, region)
         return unsettled
+
+
+def _add_cross(state, cross, region):
+    """Add the cross-component increments of the region to the velocities and
+    clear them."""
+    r0, r1, c0, c1 = region
+    window = (slice(r0, r1), slice(c0, c1))
+    for component, velocity in enumerate((state.x_velocity, state.y_velocity)):
+        velocity[window] += cross[component][window]
+        cross[component][window] = 0.0
 
 
 def _pass(
     direction, shear, state, coefficients, kinds, materials, geometry, memory,
-    parameters, dt, region,
+    parameters, dt, region, cross,
 ):  # fmt: skip
     """:func:`internal_stress_pass` on the normal velocity component of the
     faces of ``direction``, or on the tangential one if ``shear``."""
     velocities = (state.x_velocity, state.y_velocity)
-    velocity = velocities[1 - direction if shear else direction]
+    acted = 1 - direction if shear else direction
     return internal_stress_pass(
         direction, shear, state.thickness, coefficients, kinds, materials,
-        geometry, velocity, memory, dt, parameters.dry_thickness,
+        geometry, velocities[acted], cross[1 - acted], memory, dt,
+        parameters.dry_thickness,
         (parameters.dx, parameters.dy)[direction], region, parameters.rough_walls,
     )  # fmt: skip

@@ -24,6 +24,7 @@ from ..physics.basal_rheology import resist_basal_motion
 from ..physics.coulomb_friction import effective_friction_coefficient
 from ..physics.earth_pressure import mixture_lateral_stress_coefficient
 from ..physics.gravity import (
+    bed_normal_gravity,
     bed_slope_force,
     free_surface_tilt,
     normal_gravity,
@@ -87,7 +88,10 @@ def prepare_stage(
             h = thickness[r, c]
             tilt_x = free_surface_tilt(h, bed_dx[r, c], slope_eta[0, r, c], dx, dry)
             tilt_y = free_surface_tilt(h, bed_dy[r, c], slope_eta[1, r, c], dy, dry)
-            g0 = normal_gravity(gravity, tilt_x, tilt_y, floor)
+            g0 = normal_gravity(
+                gravity, tilt_x, tilt_y,
+                bed_dx[r, c] * bed_dx[r, c] + bed_dy[r, c] * bed_dy[r, c], floor,
+            )  # fmt: skip
             g0_out[r, c] = g0
             lam = pore_pressure_ratio(
                 scalars, r, c, thickness, g0, pressure_mode, density, first_term
@@ -270,7 +274,9 @@ def basal_update(
             u, v = resist_basal_motion(
                 parameters, geometry, r, c, h, out_u[r, c], out_v[r, c],
                 state_in.x_velocity[r, c], state_in.y_velocity[r, c],
-                stage_coefficients.friction_coefficient[r, c], g0, dt_project,
+                stage_coefficients.friction_coefficient[r, c],
+                bed_normal_gravity(parameters.gravity, geometry.cos_theta[r, c]),
+                dt_project,
             )  # fmt: skip
             out_u[r, c] = u
             out_v[r, c] = v

@@ -33,19 +33,53 @@ def free_surface_tilt(
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def normal_gravity(gravity, tilt_x, tilt_y, denominator_floor):
-    """``g_0 = g / (1 + grad(b) . grad(eta))``, the denominator floored at
-    ``denominator_floor`` (``docs/decisions/g0-denominator-floor.md``).
+def normal_gravity(gravity, tilt_x, tilt_y, bed_slope_squared, denominator_floor):
+    """``g_0``, the lateral-pressure gravity of ``-g_0 H grad(eta)``.
+
+    Where the layer thickens up the fall line or not at all
+    (``grad(b) . grad(H) <= 0``), ``g_0 = g / (1 + grad(b) . grad(eta))``, the
+    denominator floored at ``denominator_floor``
+    (``docs/decisions/g0-denominator-floor.md``). Where it thins down the fall
+    line (fans, fronts), ``g_0 = g c^2 (1 - c^2 |grad b|^2 grad(b) . grad(H) /
+    grad(b) . grad(eta))``, with which ``-g_0 H grad(eta)`` is Savage and
+    Hutter's along the fall line at any thickness gradient; the two agree to
+    first order in ``grad(H)``, and the second stays within ``[g c^4, g c^2]``
+    where the first would fall to 0 at a steep front
+    (``docs/decisions/g0-at-fronts.md``).
 
     Examples
     --------
     A layer parallel to a 45 degree bed (``grad(b) . grad(eta) = 1``):
 
-    >>> normal_gravity(10.0, 1.0, 0.0, 0.5)
+    >>> normal_gravity(10.0, 1.0, 0.0, 1.0, 0.5)
+    5.0
+
+    A very steep front on it tends to ``g cos^4 = g / 4``:
+
+    >>> round(normal_gravity(10.0, 1e9, 0.0, 1.0, 0.5), 6)
+    2.5
+    """
+    tilt = tilt_x + tilt_y
+    thinning = tilt - bed_slope_squared
+    if thinning <= 0.0:
+        return gravity / max(1.0 + tilt, denominator_floor)
+    cos2 = 1.0 / (1.0 + bed_slope_squared)
+    return gravity * cos2 * (1.0 - cos2 * bed_slope_squared * thinning / tilt)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def bed_normal_gravity(gravity, cos_theta):
+    """``g cos^2(theta)``: the static basal normal stress per unit mass and
+    vertical thickness that friction sees. The lateral pressure acts along the
+    bed and does not load it (Savage and Hutter), so unlike ``g_0`` it carries
+    no ``grad(H)`` (``docs/decisions/friction-normal-stress.md``).
+
+    Examples
+    --------
+    >>> round(bed_normal_gravity(10.0, 0.5**0.5), 12)  # 45 degrees
     5.0
     """
-    denominator = max(1.0 + (tilt_x + tilt_y), denominator_floor)
-    return gravity / denominator
+    return gravity * cos_theta * cos_theta
 
 
 @njit(cache=True, error_model="numpy")

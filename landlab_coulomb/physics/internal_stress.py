@@ -35,13 +35,14 @@ from ..linalg.bounded_tridiagonal import (
     bounded_chain_forces,
     bounded_cycle_forces,
 )
+from ..raster.bed_geometry import face_cross_metric, face_normal_metric
 from ..raster.neighbours import CLOSED, CORE, GHOST, is_wet
 from .earth_pressure import face_solid_pressure, normal_force_bounds, solid_pressure
 from .transverse_shear import shear_force_bound
 
 # Rows of a chain's scratch space.
-STEP, STRAIN, SPARE, LOWER, UPPER, EXPLICIT, FORCE, ACTIVE = range(8)
-WORK = 8
+STEP, STRAIN, CROSS, LOWER, UPPER, EXPLICIT, FORCE, ACTIVE, SPARE = range(9)
+WORK = 9
 SCRATCH_ROWS = WORK + WORK_ROWS
 
 
@@ -58,12 +59,12 @@ def chain_lines(direction, region):
 @njit(cache=True, inline="always", error_model="numpy")
 def chain_views(scratch, n):
     """The rows of a chain's scratch space, ``n`` cells long (``n + 1`` faces):
-    ``(step, strain, lower, upper, explicit, force, active)``."""
+    ``(step, strain, lower, upper, explicit, force, active, cross)``."""
     nf = n + 1
     return (
         scratch[STEP, :n], scratch[STRAIN, :nf], scratch[LOWER, :nf],
         scratch[UPPER, :nf], scratch[EXPLICIT, :nf], scratch[FORCE, :nf],
-        scratch[ACTIVE, :nf],
+        scratch[ACTIVE, :nf], scratch[CROSS, :n],
     )  # fmt: skip
 
 
@@ -119,11 +120,12 @@ def chain_strain(direction, line, start, n, velocity, strain, period=0, cyclic=F
 @njit(cache=True, error_model="numpy")
 def assemble_chain(
     direction, shear, line, start, stop, thickness, coefficients, kinds, materials,
-    geometry, velocity, memory, dt, spacing, scratch, rough_walls, period=0,
+    geometry, velocity, other, memory, dt, spacing, scratch, rough_walls, period=0,
     cyclic=False,
 ):  # fmt: skip
-    """Steps, bounds, the explicit part (applied to ``velocity``), strains and the
-    warm start of the chain ``start:stop`` in ``scratch``. ``period`` > 0 on a
+    """Steps, bounds, the explicit part (applied to ``velocity`` and, through
+    the bed metric, to the ``other`` component), strains and the warm start of
+    the chain ``start:stop`` in ``scratch``. ``period`` > 0 on a
     looped line (positions wrap, :func:`chain_cell`); a ``cyclic`` chain is the
     whole looped line, whose face ``n`` is its face 0 (both between its last
     and first cells).
@@ -140,10 +142,19 @@ def assemble_chain(
     normal_force, shear_force, normal_active, shear_active = memory
     n = stop - start
     nf = n + 1
-    step, strain, lower, upper, explicit, force, active = chain_views(scratch, n)
+    step, strain, lower, upper, explicit, force, active, cross = chain_views(scratch, n)
+    # A force along the acted component a moves the velocity by G^-1 e_a
+    # (docs/decisions/earth-pressure-metric.md).
+    acts_on_x = (direction == 0) != shear
+    slope_a = geometry.slope_x if acts_on_x else geometry.slope_y
+    slope_b = geometry.slope_y if acts_on_x else geometry.slope_x
     for j in range(n):
         r, c = chain_cell(direction, line, start + j, period)
-        step[j] = dt / (thickness[r, c] * spacing)
+        mobility = dt / (thickness[r, c] * spacing)
+        step[j] = mobility * face_normal_metric(slope_a[r, c], cos_theta[r, c])
+        cross[j] = mobility * face_cross_metric(
+            slope_a[r, c], slope_b[r, c], cos_theta[r, c]
+        )
     # Face f lies between chain cells f - 1 and f and is stored at the first.
     for f in range(nf):
         lower[f] = upper[f] = explicit[f] = 0.0
@@ -181,6 +192,7 @@ def assemble_chain(
     for j in range(n):
         r, c = chain_cell(direction, line, start + j, period)
         velocity[r, c] += step[j] * (explicit[j] - explicit[j + 1])
+        other[r, c] += cross[j] * (explicit[j] - explicit[j + 1])
     chain_strain(direction, line, start, n, velocity, strain, period, cyclic)
     # The last forces on these faces start the iteration.
     for f in range(nf):
@@ -195,16 +207,18 @@ def assemble_chain(
 
 @njit(cache=True, error_model="numpy")
 def apply_chain_forces(
-    direction, shear, line, start, stop, velocity, memory, scratch, period=0
+    direction, shear, line, start, stop, velocity, other, memory, scratch, period=0
 ):
-    """Apply the chain's forces in ``scratch`` to ``velocity`` and keep them, with
-    their active set, in ``memory`` for the next projection."""
+    """Apply the chain's forces in ``scratch`` to ``velocity`` (and ``other``)
+    and keep them, with their active set, in ``memory`` for the next
+    projection."""
     normal_force, shear_force, normal_active, shear_active = memory
     n = stop - start
-    step, _, _, _, explicit, force, active = chain_views(scratch, n)
+    step, _, _, _, explicit, force, active, cross = chain_views(scratch, n)
     for j in range(n):
         r, c = chain_cell(direction, line, start + j, period)
         velocity[r, c] += step[j] * (force[j] - force[j + 1])
+        other[r, c] += cross[j] * (force[j] - force[j + 1])
     for f in range(n + 1):
         r, c = chain_cell(direction, line, start - 1 + f, period)
         if shear:
@@ -218,16 +232,17 @@ def apply_chain_forces(
 @njit(cache=True, error_model="numpy")
 def _project_chain(
     direction, shear, line, start, stop, thickness, coefficients, kinds, materials,
-    geometry, velocity, memory, dt, spacing, scratch, rough_walls, period, cyclic,
+    geometry, velocity, other, memory, dt, spacing, scratch, rough_walls, period,
+    cyclic,
 ):  # fmt: skip
     """Assemble, solve and apply one chain; 1 if the solver did not settle."""
     assemble_chain(
         direction, shear, line, start, stop, thickness, coefficients, kinds,
-        materials, geometry, velocity, memory, dt, spacing, scratch, rough_walls,
-        period, cyclic,
+        materials, geometry, velocity, other, memory, dt, spacing, scratch,
+        rough_walls, period, cyclic,
     )  # fmt: skip
     n = stop - start
-    step, strain, lower, upper, _, force, active = chain_views(scratch, n)
+    step, strain, lower, upper, _, force, active, _ = chain_views(scratch, n)
     if cyclic:
         iterations = bounded_cycle_forces(
             step, strain[:n], lower[:n], upper[:n], force[:n], active[:n],
@@ -240,7 +255,16 @@ def _project_chain(
             step, strain, lower, upper, force, active, scratch[WORK:]
         )
     apply_chain_forces(
-        direction, shear, line, start, stop, velocity, memory, scratch, period
+        direction,
+        shear,
+        line,
+        start,
+        stop,
+        velocity,
+        other,
+        memory,
+        scratch,
+        period,
     )
     return 1 if iterations < 0 else 0
 
@@ -248,7 +272,7 @@ def _project_chain(
 @njit(cache=True, parallel=True, error_model="numpy")
 def internal_stress_pass(
     direction, shear, thickness, coefficients, kinds, materials, geometry,
-    velocity, memory, dt, dry_thickness, spacing, region, rough_walls,
+    velocity, other, memory, dt, dry_thickness, spacing, region, rough_walls,
 ):  # fmt: skip
     """Project one velocity component along the chains of one direction.
 
@@ -263,7 +287,9 @@ def internal_stress_pass(
     ``k_pass`` and ``sin(phi_int)``, ``geometry`` the bed slopes and
     ``cos(theta)`` (a :class:`~landlab_coulomb.state.BedGeometry`).
     ``rough_walls``: whether closed nodes carry transverse shear. ``velocity``
-    is updated in place on the region's wet core cells.
+    (the acted component) and ``other`` (the other one, which a force moves
+    through the off-diagonal bed metric) are updated in place on the region's
+    wet core cells.
 
     Returns the number of chains whose active-set iteration did not settle.
     """
@@ -292,7 +318,7 @@ def internal_stress_pass(
             if head > period:
                 unsettled[line - first_line] += _project_chain(
                     direction, shear, line, 1, period + 1, thickness,
-                    coefficients, kinds, materials, geometry, velocity, memory,
+                    coefficients, kinds, materials, geometry, velocity, other, memory,
                     dt, spacing, scratch, rough_walls, period, True,
                 )  # fmt: skip
                 continue
@@ -305,7 +331,7 @@ def internal_stress_pass(
             if head > 1 and tail < period:
                 unsettled[line - first_line] += _project_chain(
                     direction, shear, line, tail + 1, period + head, thickness,
-                    coefficients, kinds, materials, geometry, velocity, memory,
+                    coefficients, kinds, materials, geometry, velocity, other, memory,
                     dt, spacing, scratch, rough_walls, period, False,
                 )  # fmt: skip
                 position, stop = head, tail + 1
@@ -316,7 +342,7 @@ def internal_stress_pass(
             if start < position:
                 unsettled[line - first_line] += _project_chain(
                     direction, shear, line, start, position, thickness,
-                    coefficients, kinds, materials, geometry, velocity, memory,
+                    coefficients, kinds, materials, geometry, velocity, other, memory,
                     dt, spacing, scratch, rough_walls, period, False,
                 )  # fmt: skip
     return unsettled.sum()

@@ -97,7 +97,8 @@ def test_minmod(a, b, expected):
 
 def test_prepare_stage_plane_exact():
     """Linear bed, thickness and velocity: every interior slope is the exact
-    difference; g_0 = g / (1 + b_x eta_x + b_y eta_y); Coulomb = (1 - lambda)
+    difference; g_0 is the thinning form of ``normal_gravity`` (grad(b) .
+    grad(H) > 0 here); Coulomb = (1 - lambda)
     tan phi with lambda = 0.25 carried as the ratio scalar; the returned rate is
     max (|u| + a)/dx + (|v| + a)/dy with a = sqrt(g_0 H) (k = 1).
     """
@@ -125,7 +126,10 @@ def test_prepare_stage_plane_exact():
     np.testing.assert_allclose(sl.x_velocity[0][inner], 0.2 * dx, atol=1e-14)
     np.testing.assert_allclose(sl.x_velocity[1][inner], 0.0, atol=1e-14)
     np.testing.assert_allclose(sl.y_velocity[1][inner], 0.3 * dy, atol=1e-14)
-    g0 = G / (1.0 + bx * (bx + hx) + by * (by + hy))
+    # grad(b) . grad(H) = 0.02 > 0: the layer thins down the fall line.
+    tilt, slope2 = bx * (bx + hx) + by * (by + hy), bx * bx + by * by
+    cos2 = 1.0 / (1.0 + slope2)
+    g0 = G * cos2 * (1.0 - cos2 * slope2 * (tilt - slope2) / tilt)
     np.testing.assert_allclose(co.normal_gravity[inner], g0, rtol=1e-14)
     np.testing.assert_allclose(co.friction_coefficient[inner], 0.75 * 0.6, rtol=1e-15)
     # Beside an open node the outflow ghost has the cell's thickness, so the

@@ -55,12 +55,35 @@ def test_normal_gravity():
     """A layer parallel to a 30 degree bed: grad(b) . grad(eta) = tan^2 = 1/3, so
     g_0 = g / (4/3) = g cos^2(30) = 0.75 g, whatever the azimuth. A free surface
     tilted against the bed (-0.8) floors the denominator 0.2 at 0.5: g_0 = 2 g."""
-    assert normal_gravity(G, 1.0 / 3.0, 0.0, 0.5) == pytest.approx(0.75 * G, rel=1e-15)
-    assert normal_gravity(G, SLOPE_X**2, SLOPE_Y**2, 0.5) == pytest.approx(
+    slope2 = 1.0 / 3.0
+    assert normal_gravity(G, slope2, 0.0, slope2, 0.5) == pytest.approx(
+        0.75 * G, rel=1e-15
+    )
+    assert normal_gravity(G, SLOPE_X**2, SLOPE_Y**2, slope2, 0.5) == pytest.approx(
         0.75 * G, rel=1e-14
     )
-    assert normal_gravity(G, 0.0, 0.0, 0.5) == G
-    assert normal_gravity(G, -0.5, -0.3, 0.5) == pytest.approx(2.0 * G, rel=1e-15)
+    assert normal_gravity(G, 0.0, 0.0, 0.0, 0.5) == G
+    assert normal_gravity(G, -0.5, -0.3, 0.0, 0.5) == pytest.approx(2.0 * G, rel=1e-15)
+
+
+@pytest.mark.parametrize("thinning", [0.0, 0.01, 0.1, 1.0, 10.0, 1e3])
+@pytest.mark.parametrize("azimuth", [0.0, 40.0])
+def test_normal_gravity_gives_savage_hutter_down_the_fall_line(thinning, azimuth):
+    """A layer on a 30 degree plane that thins down the fall line, dH/ds = -q
+    along the downhill direction s: -g_0 H grad(eta) . s is Savage and Hutter's
+    g c^2 (tan + c^2 q) per unit H at any q (it is g c^2 tan - g c^4 dH/ds),
+    and g_0 lies in [g c^4, g c^2]; 1 / (1 + grad(b) . grad(eta)) alone would
+    give 14.6 instead of 59.4 m/s2 at q = 10."""
+    c2 = 0.75
+    cos_a, sin_a = math.cos(math.radians(azimuth)), math.sin(math.radians(azimuth))
+    bed = np.array([-TAN30 * cos_a, -TAN30 * sin_a])
+    eta = bed + thinning * np.array([-cos_a, -sin_a])
+    tilt = bed * eta
+    g0 = normal_gravity(G, tilt[0], tilt[1], TAN30**2, 0.5)
+    downhill = np.array([cos_a, sin_a])
+    force = -g0 * eta @ downhill
+    assert force == pytest.approx(G * c2 * (TAN30 + c2 * thinning), rel=1e-13)
+    assert c2 * c2 * G * (1 - 1e-15) <= g0 <= c2 * G * (1 + 1e-15)
 
 
 def test_static_normal_stress():

@@ -60,12 +60,13 @@ def _pass(direction, shear, kinds, thickness, velocity, start=None,
     if explicit_switch:
         return explicit_switch_pass(
             direction, thickness, coefficients, kinds, materials,
-            _flat(shape, cos_theta), velocity, start, memory, dt, 1e-6, 1.0,
-            region,
+            _flat(shape, cos_theta), velocity, np.zeros(shape), start, memory, dt,
+            1e-6, 1.0, region,
         ), normal  # fmt: skip
     return internal_stress_pass(
         direction, shear, thickness, coefficients, kinds, materials,
-        _flat(shape, cos_theta), velocity, memory, dt, 1e-6, 1.0, region, True,
+        _flat(shape, cos_theta), velocity, np.zeros(shape), memory, dt, 1e-6, 1.0,
+        region, True,
     ), normal  # fmt: skip
 
 
@@ -168,11 +169,10 @@ def test_all_four_passes_conserve_momentum_on_a_grid(seed):
     for shear in (False, True):
         for direction in (0, 1):
             component = direction if not shear else 1 - direction
-            velocity = (u, v)[component]
             unsettled = internal_stress_pass(
                 direction, shear, h, coefficients, kinds, materials,
-                _flat(shape, 0.9), velocity, memory[direction], 0.05, 1e-6, 1.0,
-                region, True,
+                _flat(shape, 0.9), (u, v)[component], (u, v)[1 - component],
+                memory[direction], 0.05, 1e-6, 1.0, region, True,
             )  # fmt: skip
             assert unsettled == 0
     scale = (h * (np.abs(start[0]) + np.abs(start[1]))).sum()
