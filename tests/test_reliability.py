@@ -43,25 +43,16 @@ def test_looped_grid_reads_the_bed_before_the_pore_pressure():
 
 @pytest.mark.parametrize(
     "earth_pressure",
-    [
-        pytest.param(
-            "coulomb",
-            marks=pytest.mark.xfail(
-                strict=True,
-                reason="open issue: with the Coulomb closure the slab at yield "
-                "between open ends still starts to move (about 2 m/s after 10 s)",
-            ),
-        ),
-        "hydrostatic",
-    ],
+    ["coulomb", "hydrostatic"],
 )
 def test_slab_at_its_arrest_angle_is_at_rest(earth_pressure):
     """Item 2: a slab released on a plane at exactly its arrest angle (tan(theta)
     = (1 - kappa) tan(phi_bed)) is at rest after its first step, with both
     closures, and stays bit for bit where it is; before, round-off left it
-    creeping. phi_int = 40 > phi_bed keeps k_act < 1: with phi_bed >= phi_int
-    the extra pressure of (25) would push the slab's free ends apart (an open
-    edge ends the Coulomb stresses' chains freely)."""
+    creeping. phi_int = 40 and phi_bed = 35 give k_act = 1.20 > 1: the open
+    faces carry the explicit extra pressure as the interior faces do (before,
+    with the Coulomb closure, the downhill end was pushed out at 2 m/s after
+    10 s)."""
     kappa, phi = 0.3, 35.0
     theta = math.degrees(math.atan((1.0 - kappa) * math.tan(math.radians(phi))))
     # Looped across, open ends: the open faces of a slab at rest are walls

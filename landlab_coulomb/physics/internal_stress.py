@@ -20,9 +20,11 @@ compressing, locked otherwise. The projection conserves momentum and never adds
 kinetic energy.
 
 A closed neighbour is an immovable wall for the normal force, and free-slip for
-the shear unless ``rough_walls``; a dry or open neighbour ends the chain
-freely. A looped line is one cyclic chain where all its cells are wet, and a
-wet run across its seam one chain that wraps
+the shear unless ``rough_walls``; a dry neighbour ends the chain freely, and so
+does an open one, except that it carries the explicit extra pressure of a
+``k_act`` above 1 (the material continues beyond it). A looped line is one
+cyclic chain where all its cells are wet, and a wet run across its seam one
+chain that wraps
 (``docs/decisions/cyclic-chains.md``). Material at rest is projected like the
 rest (``docs/decisions/bounded-line-projection.md``).
 """
@@ -36,7 +38,7 @@ from ..linalg.bounded_tridiagonal import (
     bounded_cycle_forces,
 )
 from ..raster.bed_geometry import face_cross_metric, face_normal_metric
-from ..raster.neighbours import CLOSED, CORE, GHOST, is_wet
+from ..raster.neighbours import CLOSED, CORE, GHOST, OPEN, is_wet
 from .earth_pressure import face_solid_pressure, normal_force_bounds, solid_pressure
 from .transverse_shear import shear_force_bound
 
@@ -166,6 +168,14 @@ def assemble_chain(
         if (f == 0 or f == n) and not cyclic:
             rw, cw = (ra, ca) if f == 0 else (rb, cb)
             rc, cc = (rb, cb) if f == 0 else (ra, ca)
+            if kinds[rw, cw] == OPEN and not shear:
+                # The material continues beyond an open edge, and so does the
+                # extra pressure of a k_act above 1 (docs/decisions/open-edges.md).
+                pressure = solid_pressure(thickness[rc, cc], ratio[rc, cc], g0[rc, cc])
+                explicit[f] = normal_force_bounds(
+                    pressure, k_active[rc, cc], k_passive[rc, cc]
+                )[0]
+                continue
             if kinds[rw, cw] != CLOSED or (shear and not rough_walls):
                 continue
             pressure = solid_pressure(thickness[rc, cc], ratio[rc, cc], g0[rc, cc])

@@ -8,7 +8,7 @@ from explicit_switch import explicit_switch_pass
 
 from landlab_coulomb.parameters import Materials
 from landlab_coulomb.physics.internal_stress import internal_stress_pass
-from landlab_coulomb.raster.neighbours import CLOSED, CORE
+from landlab_coulomb.raster.neighbours import CLOSED, CORE, OPEN
 from landlab_coulomb.state import BedGeometry, CellCoefficients, StressMemory
 
 
@@ -18,16 +18,18 @@ def _flat(shape, cos_theta):
     return BedGeometry(zero, zero, zero, zero, zero, np.full(shape, cos_theta))
 
 
-def _strip(h, u, v=None, walls=(False, False)):
-    """One core row of cells between two rows of closed nodes (3 x n + 2)."""
+def _strip(h, u, v=None, walls=(False, False), ends=CORE):
+    """One core row of cells between two rows of closed nodes (3 x n + 2), its
+    ends closed (``walls``) or else ``ends``: dry core cells (free ends) or
+    OPEN."""
     n = len(h)
     shape = (3, n + 2)
     kinds = np.full(shape, CLOSED, dtype=np.int8)
     kinds[1, 1:-1] = CORE
     if not walls[0]:
-        kinds[1, 0] = 1  # open
+        kinds[1, 0] = ends
     if not walls[1]:
-        kinds[1, -1] = 1
+        kinds[1, -1] = ends
     thickness = np.zeros(shape)
     thickness[1, 1:-1] = h
     velocity = np.zeros(shape)
@@ -196,3 +198,14 @@ def test_pass_locked_bed_pushes_with_the_extra_pressure():
     _, normal = _pass(0, False, kinds, h, u, k_act=1.2, k_pass=3.0)
     assert normal[1, 1] == pytest.approx(4.0, rel=1e-14)
     np.testing.assert_allclose(u[1, 1:3], [-3.2, 3.2], rtol=1e-14)
+
+
+def test_pass_open_ends_carry_the_extra_pressure():
+    """The same two columns at rest with k = 1.5 between open ends: the open
+    faces carry (k - 1) P of their inside cell, 10, as the middle face does,
+    so nothing moves (the material continues beyond an open edge); between
+    dry ends they are pushed apart (above)."""
+    kinds, h, u, _ = _strip([2.0, 2.0], [0.0, 0.0], ends=OPEN)
+    _, normal = _pass(0, False, kinds, h, u, k_act=1.5, k_pass=1.5)
+    np.testing.assert_array_equal(u[1, 1:3], [0.0, 0.0])
+    np.testing.assert_allclose(normal[1, 0:3], [10.0, 10.0, 10.0], rtol=1e-14)
