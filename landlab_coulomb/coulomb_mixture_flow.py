@@ -835,6 +835,9 @@ class CoulombMixtureFlow(Component):
             value = self._undrained_ratio(old, np.broadcast_to(age, old.shape), s0)
             if self._parameters.pressure_mode:
                 value = value * s0
+            # _undrained_ratio clips at lambda = 1, so an old p_bed above the
+            # new sigma_0 (a liquefied cell that thinned) would also match; it
+            # is not admissible and is rewritten.
             same = (value == stepper.scalars[0][window][kept]) & (old <= s0)
             new[kept] = np.where(same, old, new[kept])
             pressure[window] = new

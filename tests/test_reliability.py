@@ -461,3 +461,30 @@ def test_closed_node_copied_by_a_looped_boundary_is_refused():
         CoulombMixtureFlow(grid)
     assert np.array_equal(h, before)
     assert "mass_flow__x_velocity" not in grid.at_node
+
+
+def test_a_liquefied_cell_that_thins_gets_its_pore_pressure_rewritten():
+    """A 1 m reservoir at lambda = 0.6 (p_bed transported, no drainage) breaks
+    onto a 0.1 m layer: cells at the dam thin while their p_bed is clipped to
+    sigma_0 (lambda = 1). The field of such a cell must be rewritten at the end
+    of a call. Before: the write kept the old p_bed (11.8 kPa over a 0.51 m
+    cell, sigma_0 = 10.1 kPa), because the check that the field already stands
+    for the state clips the ratio at 1, and the next call refused the field
+    (ValueError: above sigma_0) on its own output."""
+    grid = RasterModelGrid((3, 322), xy_spacing=1.0 / 32)
+    grid.set_looped_boundaries(True, False)
+    grid.status_at_node[grid.nodes_at_left_edge] = grid.BC_NODE_IS_CLOSED
+    grid.status_at_node[grid.nodes_at_right_edge] = grid.BC_NODE_IS_FIXED_VALUE
+    grid.add_zeros("topographic__elevation", at="node")
+    h = grid.add_zeros("mass_flow__thickness", at="node")
+    core = grid.core_nodes
+    h[core] = np.where(grid.x_of_node[core] < 2.0, 1.0, 0.1)
+    flow = CoulombMixtureFlow(
+        grid, bed_friction_angle=30.0, pore_pressure_ratio=0.6, fluid_viscosity=0.0
+    )
+    for _ in range(4):
+        flow.run_one_step(0.05)
+        p = grid.at_node["mass_flow__basal_pore_pressure"][core]
+        sigma0 = 2000.0 * 9.80665 * h[core]
+        assert np.all(p <= sigma0 * (1.0 + 1e-12))
+    assert flow.pore_pressure_clip_count > 0
