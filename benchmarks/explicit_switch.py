@@ -7,15 +7,17 @@ and a collapsing column thins with refinement instead of converging
 for that study: :class:`ExplicitSwitch` is the package's numba CPU kernel set
 with the earth-pressure pass replaced; the bounds, the explicit part and the
 force bookkeeping are the package's own
-(:mod:`landlab_coulomb.physics.internal_stress`).
+(:mod:`landlab_coulomb.physics.internal_stress`). Since every bound is then
+explicit, up to ``k_pass``, its time step keeps the wave speed
+``sqrt(k_eff g_0 H)`` with ``k = k_pass`` (``k_pass_wave_speed.py``).
 
 Use: ``CoulombMixtureFlow(grid, backend=ExplicitSwitch())``.
 """
 
 import numpy as np
+from k_pass_wave_speed import KPassWaveSpeed
 from numba import njit, prange
 
-from landlab_coulomb.backends.numba_cpu import NumbaCPU
 from landlab_coulomb.physics.internal_stress import (
     FORCE,
     LOWER,
@@ -68,8 +70,9 @@ def explicit_switch_pass(
             )  # fmt: skip
 
 
-class ExplicitSwitch(NumbaCPU):
-    """The numba CPU kernel set with the explicit sign switch for (24)."""
+class ExplicitSwitch(KPassWaveSpeed):
+    """The numba CPU kernel set with the explicit sign switch for (24), and the
+    time step with ``k = k_pass``."""
 
     def earth_pressure_pass(
         self, direction, state_in, state_out, coefficients, kinds, materials,

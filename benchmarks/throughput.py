@@ -210,7 +210,8 @@ def main(argv=None):
         / t["order2_threads1"]["median_cell_updates_per_s"]
     )
     # Cost of the Coulomb closure against hydrostatic, per sub-step and per
-    # simulated second (it also needs more sub-steps: k_pass in the wave speed).
+    # simulated second (measured when the wave speed of the step had k_pass; it
+    # now has max(1, k_act), docs/decisions/wave-speed-of-the-explicit-stress.md).
     for threads in (1, 2):
         coulomb = t[f"coulomb_order2_threads{threads}"]
         plain = t[f"order2_threads{threads}"]

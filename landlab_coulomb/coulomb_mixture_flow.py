@@ -126,8 +126,10 @@ class CoulombMixtureFlow(Component):
         (30), ``tau <= k (1 - lambda) sin(phi_int) rho g_z h^2 / 2``; closed
         boundaries carry it only if ``closed_boundaries="rough"``.
         ``"hydrostatic"``: ``k = 1`` and no
-        transverse shear (the D-Claw choice; cheaper, and the wave speed of the
-        time step is ``sqrt(g_0 H)`` instead of ``sqrt(k_pass g_0 H)``).
+        transverse shear (the D-Claw choice; cheaper). The wave speed of the
+        time step is ``sqrt(g_0 H)`` with either closure, raised to
+        ``sqrt(k_eff g_0 H)`` only where ``k_act > 1`` and the excess over
+        hydrostatic is explicit.
     closed_boundaries : {"free_slip", "rough"}, optional
         What closed nodes are to the transverse Coulomb shear (30) of
         ``earth_pressure="coulomb"``: ``"free_slip"`` (the default, as in

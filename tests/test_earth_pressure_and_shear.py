@@ -71,11 +71,13 @@ def test_savage_hutter_cap_spreads_under_k_act():
     tan(zeta) - tan(delta) = 0.151 > 2 K H0 / L0 = 0.085. Order 2, 1 m cells
     along the slope, L(t) and the centroid against the closed form at 2-8 s.
 
-    Measured (1 m cells): L within +0.06, +0.25, +0.58, +0.97 % at 2, 4, 6,
-    8 s (0.5 m cells: +0.04 ... +0.53 %; 2 m: +0.15 ... +1.92 %: first-order
-    convergence). Centroid -1.6 to -1.9 % at every resolution: the closure's
-    O(|grad H|) difference from Savage-Hutter (docs/theory.md), not a
-    discretisation error; with H0 = 2.5 m it is -0.43 %. Bounds: 5 % and 3 %.
+    Measured (1 m cells): L within +0.04, +0.09, +0.16, +0.19 % at 2, 4, 6,
+    8 s (0.5 m cells: +0.03 ... +0.15 %; 2 m: +0.10 ... +0.40 %); the time
+    step is part of it: with k_pass in its wave speed (1.5 times the steps),
+    +0.29 % at 8 s on 1 m cells (benchmarks/cfl_wave_speed.py). Centroid
+    -1.5 to -2.0 % at every resolution: the closure's O(|grad H|) difference
+    from Savage-Hutter (docs/theory.md), not a discretisation error; with
+    H0 = 2.5 m it is -0.43 %. Bounds: 5 % and 3 %.
     Hydrostatic earth pressure (k = 1) spreads like the k = 1 cap instead: L
     36 % beyond the k_act solution at 8 s, which this test would reject.
     """
@@ -128,8 +130,8 @@ def _mound(earth_pressure, internal_friction_angle, boundaries, seed=5, n=26):
 
 
 def test_phi_int_zero_is_the_hydrostatic_shortcut():
-    """The hydrostatic option skips the internal-stress projection and the
-    k_pass wave speed. With phi_int = 0, (25) gives k_act = k_pass = 1 and
+    """The hydrostatic option skips the internal-stress projection. With
+    phi_int = 0, (25) gives k_act = k_pass = 1 and
     sin(phi_int) = 0, so the full Coulomb path must give the same answer bit
     for bit (walls, pore pressure, drainage, viscosity, curvature on)."""
     fields = []
@@ -214,9 +216,9 @@ def test_column_collapse_converges_under_refinement():
     deg, k_act = 0.82, k_pass = 4.0) at L0/8, L0/16, L0/32, L0/64 comes to
     rest each time, and the deposit's maximum thickness and 99 % runout
     converge: each change between successive resolutions is smaller than the
-    one before. Measured: rest at 0.85-0.95 s; max H 0.9780, 0.9735, 0.9773,
-    0.9800 m (changes 4.5, 3.8, 2.7 mm); runout 2.306, 2.494, 2.612,
-    2.682 m (changes 0.188, 0.118, 0.070 m). The study with the explicit switch
+    one before. Measured: rest at 0.85-0.95 s; max H 0.9778, 0.9734, 0.9771,
+    0.9800 m (changes 4.5, 3.7, 2.9 mm); runout 2.281, 2.477, 2.603,
+    2.677 m (changes 0.196, 0.126, 0.074 m). The study with the explicit switch
     and k = 1 is docs/earth_pressure_stability.md.
     """
     results = [_column_collapse(n, "coulomb", 5.0) for n in (8, 16, 32, 64)]

@@ -22,7 +22,7 @@ from numba import njit, prange
 
 from ..physics.basal_rheology import resist_basal_motion
 from ..physics.coulomb_friction import effective_friction_coefficient
-from ..physics.earth_pressure import mixture_lateral_stress_coefficient
+from ..physics.earth_pressure import wave_speed_coefficient
 from ..physics.gravity import (
     bed_normal_gravity,
     bed_slope_force,
@@ -47,9 +47,10 @@ def prepare_stage(
     """Slopes and :class:`~landlab_coulomb.state.CellCoefficients` of ``state``
     on the region; returns the largest CFL rate of its core cells (1/s).
 
-    The wave speed is ``sqrt(k_eff g_0 H)`` with ``k = k_pass``, the largest
-    lateral stress coefficient a cell can reach
-    (``docs/decisions/wave-speed-with-k-pass.md``).
+    The wave speed is ``sqrt(k_eff g_0 H)`` with ``k = max(1, k_act)``, the
+    coefficient of the explicit lateral stress: the rest, up to ``k_pass``, is
+    the implicit projection
+    (``docs/decisions/wave-speed-of-the-explicit-stress.md``).
     """
     # Arrays and scalars out of their containers before the parallel loop:
     # numba loses writes made through a tuple's arrays inside prange, and
@@ -58,7 +59,7 @@ def prepare_stage(
     g0_out, ratio_out, friction_out = coefficients
     slope_h, slope_eta, slope_u, slope_v, slope_s = slopes
     bed_dx, bed_dy = geometry.slope_x, geometry.slope_y
-    tan_bed_friction, k_passive = materials.tan_bed_friction, materials.k_passive
+    tan_bed_friction, k_active = materials.tan_bed_friction, materials.k_active
     dry, gravity, floor = (
         parameters.dry_thickness, parameters.gravity, parameters.denominator_floor
     )  # fmt: skip
@@ -101,7 +102,7 @@ def prepare_stage(
                 lam, tan_bed_friction[r, c]
             )
             if kind == CORE and h > 0.0:
-                k_eff = mixture_lateral_stress_coefficient(k_passive[r, c], lam)
+                k_eff = wave_speed_coefficient(k_active[r, c], lam)
                 rate = cfl_rate(h, u[r, c], v[r, c], k_eff, g0, dx, dy)
                 rates[r - r0] = max(rates[r - r0], rate)
     return rates.max()
@@ -256,8 +257,9 @@ def basal_update(
     """Basal resistance on the trial velocity of ``state_out`` over
     ``dt_project``.
 
-    Returns ``(rate, moving)``: the largest CFL rate of the result (1/s) and the
-    number of cells left moving.
+    Returns ``(rate, moving)``: the largest CFL rate of the result (1/s), with
+    the wave speed of :func:`prepare_stage`, and the number of cells left
+    moving.
     """
     out_u, out_v = state_out.x_velocity, state_out.y_velocity
     r0, r1, c0, c1 = region
@@ -281,8 +283,8 @@ def basal_update(
             out_u[r, c] = u
             out_v[r, c] = v
             if h > 0.0:
-                k_eff = mixture_lateral_stress_coefficient(
-                    materials.k_passive[r, c],
+                k_eff = wave_speed_coefficient(
+                    materials.k_active[r, c],
                     stage_coefficients.pore_pressure_ratio[r, c],
                 )
                 rate = cfl_rate(h, u, v, k_eff, g0, parameters.dx, parameters.dy)

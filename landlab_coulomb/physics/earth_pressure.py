@@ -69,8 +69,7 @@ def normal_force_bounds(pressure, k_active, k_passive):
 @njit(cache=True, inline="always", error_model="numpy")
 def mixture_lateral_stress_coefficient(k, pore_pressure_ratio):
     """``k_eff = 1 + (k - 1)(1 - lambda)``: the lateral stress coefficient of the
-    mixture, the solid's ``k`` blended with the isotropic pore fluid. With
-    ``k = k_pass`` it sets the wave speed ``sqrt(k_eff g_0 H)`` of the time step.
+    mixture, the solid's ``k`` blended with the isotropic pore fluid.
 
     Examples
     --------
@@ -80,3 +79,21 @@ def mixture_lateral_stress_coefficient(k, pore_pressure_ratio):
     1.0
     """
     return 1.0 + (k - 1.0) * (1.0 - pore_pressure_ratio)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def wave_speed_coefficient(k_active, pore_pressure_ratio):
+    """``k_eff`` of the time step's wave speed ``sqrt(k_eff g_0 H)``: that of
+    the explicit lateral stress, ``k = max(1, k_act)``.
+
+    The HLL flux carries ``k = 1``, and :func:`normal_force_bounds` applies
+    ``(k_act - 1) P`` explicitly where ``k_act > 1``; the rest, up to
+    ``k_pass``, is the implicit projection, which bounds no step
+    (``docs/decisions/wave-speed-of-the-explicit-stress.md``).
+
+    Examples
+    --------
+    >>> wave_speed_coefficient(0.5, 0.0), wave_speed_coefficient(1.5, 0.5)
+    (1.0, 1.25)
+    """
+    return mixture_lateral_stress_coefficient(max(k_active, 1.0), pore_pressure_ratio)
