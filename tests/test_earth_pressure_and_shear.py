@@ -71,15 +71,15 @@ def test_savage_hutter_cap_spreads_under_k_act():
     tan(zeta) - tan(delta) = 0.151 > 2 K H0 / L0 = 0.085. Order 2, 1 m cells
     along the slope, L(t) and the centroid against the closed form at 2-8 s.
 
-    Measured (1 m cells): L within +0.04, +0.09, +0.16, +0.19 % at 2, 4, 6,
-    8 s (0.5 m cells: +0.03 ... +0.15 %; 2 m: +0.10 ... +0.40 %); the time
-    step is part of it: with k_pass in its wave speed (1.5 times the steps),
-    +0.29 % at 8 s on 1 m cells (benchmarks/cfl_wave_speed.py). Centroid
-    -1.5 to -2.0 % at every resolution: the closure's O(|grad H|) difference
-    from Savage-Hutter (docs/theory.md), not a discretisation error; with
-    H0 = 2.5 m it is -0.43 %. Bounds: 5 % and 3 %.
-    Hydrostatic earth pressure (k = 1) spreads like the k = 1 cap instead: L
-    36 % beyond the k_act solution at 8 s, which this test would reject.
+    Measured (1 m cells): L within +0.17, +0.52, +0.89, +1.10 % at 2, 4, 6,
+    8 s (0.5 m cells: +0.15 ... +0.93 %; 2 m: +0.22 ... +1.27 %); centroid
+    -0.62 to -0.75 % (0.5 m: -0.33 to -0.87 %; 2 m: -0.33 to -0.55 %). Before
+    the steep-terrain changes (friction from g cos^2, g_0 at fronts, the bed
+    metric; docs/theory.md) the centroid was -1.5 to -2.0 % at every
+    resolution, the closure's difference from Savage-Hutter. Bounds: 2 % and
+    1 %. Hydrostatic earth pressure (k = 1) spreads like the k = 1 cap
+    instead: L 33 % beyond the k_act solution at 8 s, which this test would
+    reject.
     """
     k_act, _ = an.earth_pressure_coefficients(PHI_INT, DELTA)
     assert an.savage_hutter_cap_validity(L0, H0, ZETA, DELTA, k_act)
@@ -87,8 +87,8 @@ def test_savage_hutter_cap_spreads_under_k_act():
     for t, half_length, centroid in _cap_run("coulomb"):
         exact_length = float(an.savage_hutter_cap_half_length(t, *args))
         exact_centroid = float(an.savage_hutter_cap_centroid(t, *args))
-        assert abs(half_length / exact_length - 1.0) < 0.05, (t, half_length)
-        assert abs(centroid / exact_centroid - 1.0) < 0.03, (t, centroid)
+        assert abs(half_length / exact_length - 1.0) < 0.02, (t, half_length)
+        assert abs(centroid / exact_centroid - 1.0) < 0.01, (t, centroid)
     t, half_length, _ = _cap_run("hydrostatic")[-1]
     assert half_length / float(an.savage_hutter_cap_half_length(t, *args)) > 1.2
 

@@ -88,7 +88,7 @@ def test_cap_with_friction_at_35_degrees(closure):
     closures. Friction sees g cos^2(theta), not g_0, whose grad(H) loaded the
     bed with the lateral pressure (docs/decisions/friction-normal-stress.md):
     the hydrostatic cap spread as if K = 1.30, L +9.11 % at 8 s. Measured now
-    (1 m cells): L +1.61 % (Coulomb), +1.05 % (hydrostatic); centroid -0.32 %
+    (1 m cells): L +1.38 % (Coulomb), +1.05 % (hydrostatic); centroid -0.32 %
     and -0.36 %. Bounds: 2 % and 1 %."""
     length, centroid = _cap_errors(35.0, 20.0, 35.0, closure)
     assert abs(length) < 0.02

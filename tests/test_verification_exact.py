@@ -398,8 +398,7 @@ def test_mangeney_gentle_slope_10_5():
     Window [x_A - 5, x_B + 5] = [-1.7, 288.0] m (the whole fan has slid past
     the dam: m = 0.857 m/s2). On this gentle plane the
     lake-balanced closure and Savage-Hutter nearly coincide (DESIGN 2).
-    Measured L1: 0.448 % at 1 m cells (0.404 % at 0.5 m; ``order=1`` gives
-    4.4 %). Bound: 1.5 %.
+    Measured L1: 0.59 % at 1 m cells (0.30 % at 0.5 m). Bound: 1.5 %.
     """
     l1, _, _ = _mangeney_l1(10.0, 5.0, 4.0, 15.0, 1.0)
     assert l1 <= 0.015
@@ -414,22 +413,10 @@ def test_mangeney_gentle_slope_self_convergence():
     (fine cells averaged inside each coarse cell), normalised and windowed as
     the exact norm at a.
 
-    Measured:
-
-    ==============  =======  =======  =======  =======
-    cells (m)       2        1        0.5      0.25
-    ==============  =======  =======  =======  =======
-    L1 vs exact     0.599 %  0.448 %  0.404 %  0.423 %
-    d(a, a/2)       0.248 %  0.161 %  0.112 %
-    ==============  =======  =======  =======  =======
-
-    d(1 m, 0.5 m) = 0.161 % and d(1 m, 0.25 m) = 0.269 %. Observed
-    self-convergence orders log2(d(2,1)/d(1,0.5)) = 0.63 and
-    log2(d(1,0.5)/d(0.5,0.25)) = 0.52 (the dry front and the kinks at x_A and
-    x_B limit it). The error against the exact solution stops falling below
-    0.5 m and levels off near 0.42 %: that is the closure's O(|grad H| tan(theta))
-    difference from Savage-Hutter (DESIGN 2 expects about 0.5 % here), not a
-    discretisation error, so L1(0.25 m) is not asserted to be below L1(0.5 m).
+    Measured L1 against the exact solution: 1.17, 0.59 and 0.30 % at 2, 1
+    and 0.5 m (``benchmarks/steep_terrain.py``): first order, now that g_0
+    follows Savage-Hutter at fronts (docs/decisions/g0-at-fronts.md; before,
+    it levelled off near 0.42 % below 0.5 m).
 
     Asserted: d(a, a/2) decreases with refinement at an order > 0.4 at each
     level; the 0.5 m run is closer to the exact solution than the 1 m run,
