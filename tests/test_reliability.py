@@ -488,3 +488,36 @@ def test_a_liquefied_cell_that_thins_gets_its_pore_pressure_rewritten():
         sigma0 = 2000.0 * 9.80665 * h[core]
         assert np.all(p <= sigma0 * (1.0 + 1e-12))
     assert flow.pore_pressure_clip_count > 0
+
+
+@pytest.mark.parametrize("transport", ["pressure", "ratio"])
+@pytest.mark.parametrize("earth_pressure", ["coulomb", "hydrostatic"])
+def test_pile_at_rest_keeps_its_pore_pressure_bit_for_bit(earth_pressure, transport):
+    """A cone below repose (surface slope 0.2 against (1 - kappa) tan 35 =
+    0.42) on flat ground, kappa = 0.4: after one CFL step and after 5 s more,
+    p_bed is bit for bit what the component wrote at construction (before, it
+    moved in the last bit at every call: lambda sigma_0 is not the identity
+    after p_bed / sigma_0; docs/decisions/restart.md). With drainage it only
+    falls."""
+    for diffusivity in (0.0, 1e-4):
+        grid = RasterModelGrid((12, 12), xy_spacing=1.0)
+        grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
+        grid.add_zeros("topographic__elevation", at="node")
+        r = np.hypot(grid.x_of_node - 5.5, grid.y_of_node - 5.5)
+        h = grid.add_field("mass_flow__thickness", np.maximum(1.0 - 0.2 * r, 0.0))
+        h[grid.boundary_nodes] = 0.0
+        flow = CoulombMixtureFlow(
+            grid, bed_friction_angle=35.0, pore_pressure_ratio=0.4,
+            pore_pressure_transport=transport, earth_pressure=earth_pressure,
+            hydraulic_diffusivity=diffusivity,
+        )  # fmt: skip
+        p = grid.at_node["mass_flow__basal_pore_pressure"]
+        start = p.copy()
+        assert start.max() > 0.0
+        flow.run_one_step(flow.calc_time_step())
+        flow.run_one_step(5.0)
+        assert flow.is_at_rest
+        if diffusivity == 0.0:
+            np.testing.assert_array_equal(p, start)
+        else:
+            assert np.all(p <= start) and np.any(p < start)
