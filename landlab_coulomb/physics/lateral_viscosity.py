@@ -60,14 +60,16 @@ def viscous_face_flux(
     neighbour along ``direction`` (0: x, the face ``(r, c)|(r, c + 1)``; 1: y,
     ``(r, c)|(r + 1, c)``), for the wet cell ``(r_own, c_own)``, one of the two.
 
-    Between two wet flow cells ``H_face`` and ``G^-1`` are the means of the two
-    cells', the normal derivative is the difference across the face, and the
-    tangential one (needed only where ``G^-1`` has an off-diagonal part) the
-    mean of the two cells' centred differences, when all four cells beside the
-    face are wet. The value does not depend on which cell asks: the two cells
-    receive equal and opposite momentum. At a closed wall (no-slip) the mirror
-    value ``-u`` with the own cell's ``H`` and ``G^-1``; at an open boundary or
-    a dry neighbour no flux.
+    Between two wet flow cells ``H_face`` is the thinner cell's ``H``, so that
+    no cell diffuses velocity faster than ``nu`` and :func:`stable_step` holds
+    however thin it is; ``G^-1`` is the mean of the two cells', the normal
+    derivative is the difference across the face, and the tangential one
+    (needed only where ``G^-1`` has an off-diagonal part) the mean of the two
+    cells' centred differences, when all four cells beside the face are wet.
+    The value does not depend on which cell asks: the two cells receive equal
+    and opposite momentum. At a closed wall (no-slip) the mirror value ``-u``
+    with the own cell's ``H`` and ``G^-1``; at an open boundary or a dry
+    neighbour no flux.
     """
     dr, dc = (0, 1) if direction == 0 else (1, 0)
     tr, tc = (1, 0) if direction == 0 else (0, 1)
@@ -112,7 +114,7 @@ def viscous_face_flux(
                 (v[r + tr, c + tc] - v[r - tr, c - tc])
                 + (v[rh + tr, ch + tc] - v[rh - tr, ch - tc])
             )
-    face_thickness = 0.5 * (thickness[r, c] + thickness[rh, ch])
+    face_thickness = min(thickness[r, c], thickness[rh, ch])
     return face_thickness * flux_u, face_thickness * flux_v
 
 

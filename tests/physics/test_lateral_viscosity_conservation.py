@@ -19,7 +19,7 @@ from landlab import RasterModelGrid
 from landlab_coulomb import CoulombMixtureFlow
 from landlab_coulomb.parameters import Parameters
 from landlab_coulomb.physics.basal_rheology import COULOMB
-from landlab_coulomb.physics.lateral_viscosity import lateral_viscous_force
+from landlab_coulomb.physics.lateral_viscosity import lateral_viscous_force, stable_step
 from landlab_coulomb.raster.neighbours import (
     CORE,
     copy_planes_to_ghosts,
@@ -56,6 +56,33 @@ def _parameters():
         diffusivity=0.0, drag_coefficient=0.0, viscosity=NU,
         denominator_floor=0.5, rheology=COULOMB,
     )  # fmt: skip
+
+
+@pytest.mark.parametrize("thin", [1e-5, 1e-3, 0.5])
+def test_a_thin_cell_beside_a_thick_one_stays_within_its_neighbours(thin):
+    """One explicit viscous step at the stable limit keeps every velocity
+    between its neighbours' (a discrete maximum principle), however thin the
+    cell: the face carries the thinner cell's H, so no cell diffuses velocity
+    faster than nu. With the mean of the two H the 1e-5 m cell here went from
+    0 to 4,500 m/s (1 mm: 45 m/s; 0.5 m, the control, passes with both), and
+    in a property-test scene a 2e-12 m cell took 3,000 m/s in one stage, so
+    that the step fell to 1e-4 s and the run stalled."""
+    grid = RasterModelGrid((3, 5), xy_spacing=(1.0, 0.5))
+    shape = grid.shape
+    kinds = node_kinds(grid.status_at_node, shape)
+    h = np.zeros(shape)
+    h[1, 1:-1] = [1.0, 1.0, thin]
+    u = np.zeros(shape)
+    u[1, 1:-1] = [1.0, 1.0, 0.0]
+    state = FlowState(h, u, np.zeros(shape), np.zeros((0, *shape)))
+    geometry = zeros_bed_geometry(shape)
+    dt = stable_step(NU, 1.0, 0.5)
+    after = []
+    for c in (1, 2, 3):
+        force = lateral_viscous_force(state, kinds, geometry, _parameters(), 1, c)[0]
+        after.append(u[1, c] + dt * force / h[1, c])
+    assert after[2] > 0.0
+    assert 0.0 <= min(after) and max(after) <= 1.0
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2])
