@@ -8,6 +8,7 @@ from ..fv.stage import basal_update, explicit_update, prepare_stage
 from ..physics.basal_drag import basal_drag_step
 from ..physics.internal_stress import internal_stress_pass
 from ..physics.kinematics import record_maxima
+from ..physics.transverse_shear import frame_extension_field
 from ..raster.bed_geometry import bed_geometry
 from ..raster.neighbours import copy_to_ghosts
 from ..raster.wet_region import wet_bounding_box
@@ -42,14 +43,17 @@ class NumbaCPU:
 
     def transverse_shear_pass(
         self, direction, state_out, coefficients, kinds, materials, geometry,
-        memory, parameters, dt, region, cross,
+        memory, parameters, dt, region, cross, extension=None,
     ):  # fmt: skip
         """Transverse shear (30) on the velocity component tangential to the
         faces of ``direction`` (the metric part as in
-        :meth:`earth_pressure_pass`); returns the unsettled chains."""
+        :meth:`earth_pressure_pass`), not resisting the grid shear rates
+        ``extension`` that the fall-line frame's normal strain makes
+        (:func:`~landlab_coulomb.physics.transverse_shear.frame_extension_field`);
+        returns the unsettled chains."""
         return _pass(
             direction, True, state_out, coefficients, kinds, materials, geometry,
-            memory, parameters, dt, region, cross,
+            memory, parameters, dt, region, cross, extension,
         )  # fmt: skip
 
     def internal_stresses(
@@ -62,12 +66,15 @@ class NumbaCPU:
         What the bed metric moves across components is added after both
         directions, so that neither direction sees the other's first and a
         transposed scene gets the transposed result
-        (``docs/decisions/earth-pressure-metric.md``).
+        (``docs/decisions/earth-pressure-metric.md``). For the same reason both
+        shear directions take the fall-line frame's extension from the
+        velocities after earth pressure (``docs/theory.md``).
         """
         shape = state_out.x_velocity.shape
         if getattr(self, "_cross", None) is None or self._cross.shape[1:] != shape:
             self._cross = np.zeros((2, *shape))
-        cross = self._cross
+            self._extension = np.zeros(shape)
+        cross, extension = self._cross, self._extension
         unsettled = 0
         for direction in (0, 1):
             unsettled += self.earth_pressure_pass(
@@ -75,10 +82,15 @@ class NumbaCPU:
                 geometry, memories[direction], parameters, dt, region, cross,
             )  # fmt: skip
         _add_cross(state_out, cross, region)
+        frame_extension_field(
+            kinds, state_out.thickness, state_out.x_velocity, state_out.y_velocity,
+            geometry.slope_x, geometry.slope_y, parameters.dry_thickness,
+            parameters.dx, parameters.dy, region, extension,
+        )  # fmt: skip
         for direction in (0, 1):
             unsettled += self.transverse_shear_pass(
                 direction, state_out, coefficients, kinds, materials, geometry,
-                memories[direction], parameters, dt, region, cross,
+                memories[direction], parameters, dt, region, cross, extension,
             )  # fmt: skip
         _add_cross(state_out, cross, region)
         return unsettled
@@ -96,7 +108,7 @@ def _add_cross(state, cross, region):
 
 def _pass(
     direction, shear, state, coefficients, kinds, materials, geometry, memory,
-    parameters, dt, region, cross,
+    parameters, dt, region, cross, extension=None,
 ):  # fmt: skip
     """:func:`internal_stress_pass` on the normal velocity component of the
     faces of ``direction``, or on the tangential one if ``shear``."""
@@ -107,4 +119,5 @@ def _pass(
         geometry, velocities[acted], cross[1 - acted], memory, dt,
         parameters.dry_thickness,
         (parameters.dx, parameters.dy)[direction], region, parameters.rough_walls,
+        extension,
     )  # fmt: skip

@@ -17,7 +17,9 @@ F_{j+1/2})``, and the forces solve the bounded problem of
 :mod:`landlab_coulomb.linalg.bounded_tridiagonal`, whose optimality conditions
 are the Coulomb rules on every face: active while extending, passive while
 compressing, locked otherwise. The projection conserves momentum and never adds
-kinetic energy.
+kinetic energy; the shear's target is the grid shear rate of the fall-line
+frame's extension rather than 0 (:func:`subtract_frame_extension`), and it
+adds none relative to that extension.
 
 A closed neighbour is an immovable wall for the normal force, and free-slip for
 the shear unless ``rough_walls``; a dry neighbour ends the chain freely, and so
@@ -119,11 +121,27 @@ def chain_strain(direction, line, start, n, velocity, strain, period=0, cyclic=F
         strain[f] = high - low
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def subtract_frame_extension(
+    direction, line, start, n, extension, spacing, strain, period=0, cyclic=False
+):
+    """Take ``spacing`` times the mean ``extension`` of its two cells from the
+    strain of each face between two chain cells (all faces if ``cyclic``;
+    the end faces of an open chain border the outside, at rest)."""
+    first, stop = (0, n) if cyclic else (1, n)
+    for f in range(first, stop):
+        low_r, low_c = chain_cell(direction, line, start - 1 + f, period)
+        high_r, high_c = chain_cell(direction, line, start + f, period)
+        rate = extension[low_r, low_c] + extension[high_r, high_c]
+        if rate != 0.0:
+            strain[f] -= spacing * (0.5 * rate)
+
+
 @njit(cache=True, error_model="numpy")
 def assemble_chain(
     direction, shear, line, start, stop, thickness, coefficients, kinds, materials,
     geometry, velocity, other, memory, dt, spacing, scratch, rough_walls, period=0,
-    cyclic=False,
+    cyclic=False, extension=None,
 ):  # fmt: skip
     """Steps, bounds, the explicit part (applied to ``velocity`` and, through
     the bed metric, to the ``other`` component), strains and the warm start of
@@ -134,6 +152,13 @@ def assemble_chain(
 
     A chain's end face against a closed node carries shear only if
     ``rough_walls`` (``docs/decisions/free-slip-closed-walls.md``).
+
+    ``extension`` (shear only; None: none): each cell's grid shear rate from
+    the fall-line frame's normal strain
+    (:func:`.transverse_shear.frame_extension_field`). Each face between two
+    chain cells subtracts ``spacing`` times its mean from the strain, so that
+    the shear (30) resists only the frame's shear and a locked face keeps the
+    extension (``docs/theory.md``).
     """
     # docs/decisions/named-state.md: arrays out of their containers once.
     g0, ratio = coefficients.normal_gravity, coefficients.pore_pressure_ratio
@@ -204,6 +229,10 @@ def assemble_chain(
         velocity[r, c] += step[j] * (explicit[j] - explicit[j + 1])
         other[r, c] += cross[j] * (explicit[j] - explicit[j + 1])
     chain_strain(direction, line, start, n, velocity, strain, period, cyclic)
+    if shear and extension is not None:
+        subtract_frame_extension(
+            direction, line, start, n, extension, spacing, strain, period, cyclic
+        )
     # The last forces on these faces start the iteration.
     for f in range(nf):
         low_r, low_c = chain_cell(direction, line, start - 1 + f, period)
@@ -243,13 +272,13 @@ def apply_chain_forces(
 def _project_chain(
     direction, shear, line, start, stop, thickness, coefficients, kinds, materials,
     geometry, velocity, other, memory, dt, spacing, scratch, rough_walls, period,
-    cyclic,
+    cyclic, extension,
 ):  # fmt: skip
     """Assemble, solve and apply one chain; 1 if the solver did not settle."""
     assemble_chain(
         direction, shear, line, start, stop, thickness, coefficients, kinds,
         materials, geometry, velocity, other, memory, dt, spacing, scratch,
-        rough_walls, period, cyclic,
+        rough_walls, period, cyclic, extension,
     )  # fmt: skip
     n = stop - start
     step, strain, lower, upper, _, force, active, _ = chain_views(scratch, n)
@@ -283,6 +312,7 @@ def _project_chain(
 def internal_stress_pass(
     direction, shear, thickness, coefficients, kinds, materials, geometry,
     velocity, other, memory, dt, dry_thickness, spacing, region, rough_walls,
+    extension=None,
 ):  # fmt: skip
     """Project one velocity component along the chains of one direction.
 
@@ -299,7 +329,9 @@ def internal_stress_pass(
     ``rough_walls``: whether closed nodes carry transverse shear. ``velocity``
     (the acted component) and ``other`` (the other one, which a force moves
     through the off-diagonal bed metric) are updated in place on the region's
-    wet core cells.
+    wet core cells. ``extension`` (shear only): the cells' grid shear rates
+    from the fall-line frame's normal strain, which the shear does not resist
+    (:func:`assemble_chain`); None: the grid frame.
 
     Returns the number of chains whose active-set iteration did not settle.
     """
@@ -329,7 +361,7 @@ def internal_stress_pass(
                 unsettled[line - first_line] += _project_chain(
                     direction, shear, line, 1, period + 1, thickness,
                     coefficients, kinds, materials, geometry, velocity, other, memory,
-                    dt, spacing, scratch, rough_walls, period, True,
+                    dt, spacing, scratch, rough_walls, period, True, extension,
                 )  # fmt: skip
                 continue
             tail = period
@@ -342,7 +374,7 @@ def internal_stress_pass(
                 unsettled[line - first_line] += _project_chain(
                     direction, shear, line, tail + 1, period + head, thickness,
                     coefficients, kinds, materials, geometry, velocity, other, memory,
-                    dt, spacing, scratch, rough_walls, period, False,
+                    dt, spacing, scratch, rough_walls, period, False, extension,
                 )  # fmt: skip
                 position, stop = head, tail + 1
         while position < stop:
@@ -353,6 +385,6 @@ def internal_stress_pass(
                 unsettled[line - first_line] += _project_chain(
                     direction, shear, line, start, position, thickness,
                     coefficients, kinds, materials, geometry, velocity, other, memory,
-                    dt, spacing, scratch, rough_walls, period, False,
+                    dt, spacing, scratch, rough_walls, period, False, extension,
                 )  # fmt: skip
     return unsettled.sum()
