@@ -5,12 +5,16 @@ breaks at several slopes and cell sizes.
   along the fall line): L from the second moment and the centroid at 8 s,
   relative to the closed form with K = k_act of (24) (Coulomb closure) or 1
   (hydrostatic), at 2, 1 and 0.5 m cells along the slope.
+- The frictionless cap on a 90 m band whose fall line is at 0 and 30 degrees
+  to the grid (``landlab_coulomb.scenes.savage_hutter_band``), Coulomb
+  closure: L and centroid of its +-4 m middle strip, at 2 and 1 m cells
+  (2D, so 0.5 m is left out: it would take hours).
 - Mangeney et al. (2000) dam break (h0 = 20 m, 10 s; 4 m and 15 s at 10°),
   hydrostatic closure: L1 of the bed-normal thickness over the fan, at 2, 1 and
   0.5 m cells.
 
-The scenes are the tests' own (``tests/test_steep_terrain.py::cap_on_strip``,
-``tests/test_verification_exact.py::_mangeney_l1``). Writes
+The scenes are the tests' own (``tests/test_steep_terrain.py::cap_on_strip``
+and ``cap_on_band``, ``tests/test_verification_exact.py::_mangeney_l1``). Writes
 ``benchmarks/results/steep_terrain.json`` and ``.png``.
 
 Run: ``NUMBA_NUM_THREADS=1 python benchmarks/steep_terrain.py [--quick]``
@@ -31,7 +35,11 @@ import matplotlib.pyplot as plt  # noqa: E402
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
 
-from test_steep_terrain import cap_on_strip  # noqa: E402
+from test_steep_terrain import (  # noqa: E402
+    _relative_to_cap,
+    cap_on_band,
+    cap_on_strip,
+)
 from test_verification_exact import _mangeney_l1  # noqa: E402
 
 from landlab_coulomb import analytic as an  # noqa: E402
@@ -44,6 +52,8 @@ CAPS = [
     (35.0, 20.0, 35.0, "hydrostatic"),
     (20.0, 12.0, 30.0, "hydrostatic"),
 ]
+BANDS = [(35.0, 0.0, 30.0, "coulomb"), (45.0, 0.0, 30.0, "coulomb")]
+AZIMUTHS = (0.0, 30.0)
 DAM_BREAKS = [
     (10.0, 5.0, 4.0, 15.0),
     (30.0, 0.0, 20.0, 10.0),
@@ -71,7 +81,9 @@ def main():
     parser.add_argument("--quick", action="store_true")
     options = parser.parse_args()
     spacings = (1.0,) if options.quick else (2.0, 1.0, 0.5)
+    band_spacings = (1.0,) if options.quick else (2.0, 1.0)
     record = {"spacings_m": spacings, "caps": [], "dam_breaks": []}
+    record.update(band_spacings_m=band_spacings, bands=[])
     for zeta, delta, phi_int, closure in CAPS:
         row = dict(slope=zeta, bed_friction=delta, internal_friction=phi_int,
                    closure=closure, length_error=[], centroid_error=[])  # fmt: skip
@@ -87,6 +99,24 @@ def main():
                 flush=True,
             )
         record["caps"].append(row)
+    for case in BANDS:
+        for azimuth in AZIMUTHS:
+            row = dict(slope=case[0], bed_friction=case[1], internal_friction=case[2],
+                       closure=case[3], azimuth=azimuth, length_error=[],
+                       centroid_error=[])  # fmt: skip
+            for spacing in band_spacings:
+                start = time.perf_counter()
+                band = cap_on_band(*case, azimuth, spacing=spacing)
+                length, centroid = _relative_to_cap(*band, *case)
+                row["length_error"].append(length)
+                row["centroid_error"].append(centroid)
+                print(
+                    f"band {case[0]:g}/{case[1]:g}/{case[2]:g} {case[3]}, azimuth "
+                    f"{azimuth:g}, {spacing:g} m: L {100 * length:+.2f} %, centroid "
+                    f"{100 * centroid:+.2f} % ({time.perf_counter() - start:.0f} s)",
+                    flush=True,
+                )
+            record["bands"].append(row)
     for theta, delta, h0, t_end in DAM_BREAKS:
         row = dict(slope=theta, bed_friction=delta, thickness=h0, time=t_end, l1=[])
         for spacing in spacings:
@@ -105,6 +135,10 @@ def main():
             f"{row['internal_friction']:g} {row['closure']}"
         )
         left.plot(spacings, [100 * e for e in row["length_error"]], "o-", label=label)
+    for row in record["bands"]:
+        label = f"band {row['slope']:g}/0/30, azimuth {row['azimuth']:g}"
+        errors = [100 * e for e in row["length_error"]]
+        left.plot(band_spacings, errors, "s--", label=label)
     for row in record["dam_breaks"]:
         label = f"Mangeney {row['slope']:g}/{row['bed_friction']:g}"
         right.plot(spacings, [100 * e for e in row["l1"]], "o-", label=label)

@@ -9,6 +9,8 @@ boundary conditions are already set.
   flow release near its head.
 * :func:`msh2021` loads the December 2021 landslide and debris flow near Mount
   St. Helens, Washington, from the Landlab tutorial data.
+* :func:`savage_hutter_band` lays a Savage–Hutter parabolic cap, uniform
+  across a finite band, on a plane whose fall line is at any angle to the grid.
 """
 
 import os
@@ -19,7 +21,7 @@ from landlab import RasterModelGrid
 from landlab.io import esri_ascii
 from scipy.ndimage import distance_transform_edt
 
-__all__ = ["find_data_dir", "msh2021", "synthetic_valley"]
+__all__ = ["find_data_dir", "msh2021", "savage_hutter_band", "synthetic_valley"]
 
 #: Environment variable naming a data folder (the one that holds ``msh2021/``).
 DATA_ENV_VAR = "LANDLAB_COULOMB_DATA"
@@ -405,3 +407,95 @@ def msh2021(data_dir=None):
     grid.at_node.pop("landslide__depth")
     grid.add_field("mass_flow__thickness", thickness, at="node", units="m")
     return grid
+
+
+def savage_hutter_band(
+    slope,
+    azimuth,
+    spacing=2.0,
+    half_width=45.0,
+    margin=10.0,
+    length=50.0,
+    thickness=5.0,
+    duration=8.0,
+    gravity=9.80665,
+):
+    """A Savage–Hutter parabolic cap, uniform across a band, on an inclined plane.
+
+    The plane falls at ``slope`` degrees, its fall line at ``azimuth`` degrees
+    (counter-clockwise) to the grid's x axis. The release has the bed-normal
+    thickness ``thickness (1 - (xi / length)^2)`` at slope-parallel distance
+    ``xi`` from its centre along the fall line, within ``half_width`` of the
+    centre line (horizontal distance across it), released from rest. The grid
+    covers the band and ``margin`` on each side, from ``length + 20`` behind
+    the centre to ``2.5 length`` ahead of the frictionless travel
+    ``g sin(slope) duration^2 / 2``, with open edges. The lateral edges of the
+    band thin its centre a little: at 2 m cells and 35 degrees the cap's
+    length at 8 s in a strip of +-4 m about the centre line is 0.6 % shorter
+    with ``half_width = 45`` than on an infinite band.
+
+    Parameters
+    ----------
+    slope, azimuth : float
+        Plane inclination and fall-line direction (degrees).
+    spacing : float
+        Cell size (m).
+    half_width, margin, length, thickness : float
+        Band half-width, grid margin beside it, cap half-length and centre
+        thickness (bed-normal), in m.
+    duration : float
+        Time (s) whose travel the grid must hold.
+    gravity : float
+        For the travel (m/s2).
+
+    Returns
+    -------
+    grid : RasterModelGrid
+        With ``topographic__elevation`` and ``mass_flow__thickness``
+        (vertical).
+    along : ndarray
+        Slope-parallel distance of each node down the fall line from the cap's
+        centre (m).
+    across : ndarray
+        Horizontal distance of each node from the centre line (m).
+
+    Examples
+    --------
+    >>> grid, along, across = savage_hutter_band(35.0, 30.0, spacing=4.0)
+    >>> grid.shape
+    (65, 83)
+    >>> h = grid.at_node["mass_flow__thickness"] * np.cos(np.radians(35.0))
+    >>> round(float(h.max()), 1), bool(np.all(np.abs(across[h > 0]) <= 45.0))
+    (5.0, True)
+    """
+    cos_slope = np.cos(np.radians(slope))
+    angle = np.radians(azimuth)
+    travel = 0.5 * gravity * np.sin(np.radians(slope)) * duration**2
+    behind, ahead = -length - 20.0, travel + 2.5 * length
+    side = half_width + margin
+    # Corners of the covered rectangle (horizontal: along the fall line
+    # xi cos(slope)), rotated into the grid.
+    p = np.array([behind, behind, ahead, ahead]) * cos_slope
+    q = np.array([-side, side, -side, side])
+    xs = p * np.cos(angle) - q * np.sin(angle)
+    ys = p * np.sin(angle) + q * np.cos(angle)
+    shape = (
+        int((ys.max() - ys.min()) / spacing) + 3,
+        int((xs.max() - xs.min()) / spacing) + 3,
+    )
+    grid = RasterModelGrid(
+        shape,
+        xy_spacing=spacing,
+        xy_of_lower_left=(xs.min() - spacing, ys.min() - spacing),
+    )
+    x, y = grid.x_of_node, grid.y_of_node
+    horizontal = x * np.cos(angle) + y * np.sin(angle)
+    across = -x * np.sin(angle) + y * np.cos(angle)
+    along = horizontal / cos_slope
+    grid.add_field(
+        "topographic__elevation", -horizontal * np.tan(np.radians(slope)), at="node"
+    )
+    normal = thickness * np.maximum(1.0 - (along / length) ** 2, 0.0)
+    normal[np.abs(across) > half_width] = 0.0
+    grid.add_field("mass_flow__thickness", normal / cos_slope, at="node", units="m")
+    return grid, along, across

@@ -11,6 +11,7 @@ from landlab import RasterModelGrid
 
 from landlab_coulomb import CoulombMixtureFlow
 from landlab_coulomb import analytic as an
+from landlab_coulomb.scenes import savage_hutter_band
 
 L0, H0, T_END = 50.0, 5.0, 8.0
 
@@ -54,18 +55,46 @@ def cap_on_strip(zeta, delta, phi_int, closure, edges="looped", spacing=1.0, **k
     return _moments(grid.at_node["mass_flow__thickness"][core], xi[core])
 
 
-def _cap_errors(zeta, delta, phi_int, closure, spacing=1.0):
-    """(L, centroid) of the cap at 8 s relative to the Savage-Hutter closed
-    form with K = k_act (Coulomb) or 1 (hydrostatic), minus 1."""
+def cap_on_band(zeta, delta, phi_int, closure, azimuth, spacing=2.0, strip=4.0, **kw):
+    """The cap on a band 90 m wide on a plane whose fall line is at
+    ``azimuth`` to the grid (:func:`landlab_coulomb.scenes.savage_hutter_band`):
+    ``(L, centroid)`` at 8 s, slope-parallel (m), of the cells within
+    ``strip`` of the band's centre line."""
+    grid, along, across = savage_hutter_band(
+        zeta, azimuth, spacing=spacing, length=L0, thickness=H0, duration=T_END
+    )
+    flow = CoulombMixtureFlow(
+        grid,
+        bed_friction_angle=delta,
+        internal_friction_angle=phi_int,
+        earth_pressure=closure,
+        **kw,
+    )
+    flow.run_one_step(T_END)
+    assert flow.unsettled_projection_count == 0
+    thickness = grid.at_node["mass_flow__thickness"]
+    middle = (np.abs(across) <= strip) & (thickness > 0.0)
+    return _moments(thickness[middle], along[middle])
+
+
+def _relative_to_cap(length, centroid, zeta, delta, phi_int, closure):
+    """``(L, centroid)`` relative to the Savage-Hutter closed form with K =
+    k_act (Coulomb) or 1 (hydrostatic), minus 1."""
     k = 1.0
     if closure == "coulomb":
         k = an.earth_pressure_coefficients(phi_int, delta)[0]
     args = (T_END, L0, H0, zeta, delta, k)
-    length, centroid = cap_on_strip(zeta, delta, phi_int, closure, spacing=spacing)
     return (
         length / float(an.savage_hutter_cap_half_length(*args)) - 1.0,
         centroid / float(an.savage_hutter_cap_centroid(*args)) - 1.0,
     )
+
+
+def _cap_errors(zeta, delta, phi_int, closure, spacing=1.0):
+    """(L, centroid) of the cap at 8 s relative to the Savage-Hutter closed
+    form with K = k_act (Coulomb) or 1 (hydrostatic), minus 1."""
+    length, centroid = cap_on_strip(zeta, delta, phi_int, closure, spacing=spacing)
+    return _relative_to_cap(length, centroid, zeta, delta, phi_int, closure)
 
 
 @pytest.mark.parametrize(("zeta", "spacing"), [(35.0, 1.0), (45.0, 0.5)])
@@ -80,6 +109,34 @@ def test_frictionless_cap_on_a_steep_slope(zeta, spacing):
     length, centroid = _cap_errors(zeta, 0.0, 30.0, "coulomb", spacing)
     assert abs(length) < 0.03
     assert abs(centroid) < 0.01
+
+
+@pytest.mark.parametrize(
+    ("zeta", "bound"), [(35.0, 0.045), (45.0, 0.06)], ids=["35deg", "45deg"]
+)
+def test_frictionless_cap_at_30_degrees_to_the_grid(zeta, bound):
+    """The transverse shear (30) resists only the fall-line frame's shear: the
+    frictionless cap band (phi_int = 30, Coulomb) whose fall line is at 30
+    degrees to the grid spreads as one along it. Before, the shear resisted
+    the grid shear rate du/dy = dv/dx = (eps_ss - eps_nn) sin(a) cos(a) of
+    the along-slope extension (docs/decisions/earth-pressure-metric.md).
+
+    Measured at 2 m cells (90 m band, L of the +-4 m middle strip at 8 s),
+    azimuth 30 against 0: 35 deg, +3.59 % against +3.66 % (before: -3.64 %);
+    45 deg, +5.26 % against +6.23 %. Centroids within 0.3 %. At 2 m the
+    along-grid cap itself is +4.27 % (35) and +5.47 % (45) long, falling at
+    first order to the 3 % of test_frictionless_cap_on_a_steep_slope at 1
+    and 0.5 m cells, which are too slow here in 2D; the bounds are 4.5 % and
+    6 %, and the two azimuths within 1.2 % of each other."""
+    case = (zeta, 0.0, 30.0, "coulomb")
+    errors = {
+        azimuth: _relative_to_cap(*cap_on_band(*case, azimuth), *case)
+        for azimuth in (0.0, 30.0)
+    }
+    length, centroid = errors[30.0]
+    assert abs(length) < bound
+    assert abs(centroid) < 0.005
+    assert abs(length - errors[0.0][0]) < 0.012
 
 
 @pytest.mark.parametrize("closure", ["coulomb", "hydrostatic"])
