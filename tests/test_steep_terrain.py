@@ -123,7 +123,9 @@ def test_frictionless_cap_at_30_degrees_to_the_grid(zeta, bound):
 
     Measured at 2 m cells (90 m band, L of the +-4 m middle strip at 8 s),
     azimuth 30 against 0: 35 deg, +3.59 % against +3.66 % (before: -3.64 %);
-    45 deg, +5.26 % against +6.23 %. Centroids within 0.3 %. At 2 m the
+    45 deg, +5.26 % against +6.23 % (before: -0.04 %). Centroids within 0.3 %.
+    At 1 m cells (benchmarks/steep_terrain.py, 20-70 s a run): +2.48 against
+    +1.89 % (35), +3.46 against +3.44 % (45). At 2 m the
     along-grid cap itself is +4.27 % (35) and +5.47 % (45) long, falling at
     first order to the 3 % of test_frictionless_cap_on_a_steep_slope at 1
     and 0.5 m cells, which are too slow here in 2D; the bounds are 4.5 % and
