@@ -27,7 +27,7 @@ from .physics.basal_drag import drag_coefficient
 from .physics.basal_rheology import COULOMB
 from .physics.gravity import static_normal_stress
 from .physics.lateral_viscosity import kinematic_viscosity
-from .physics.pore_pressure import drained_fraction
+from .physics.pore_pressure import drainage_deficit, drained_fraction
 from .raster.neighbours import CLOSED, CORE, node_kinds
 from .stepper import SSPRK2Stepper
 
@@ -638,11 +638,11 @@ class CoulombMixtureFlow(Component):
             cells, stepper.thickness, 1.0
         )
         if stepper.scalar_count == 0 and np.any(ratio[cells] > 0.0):
-            stepper.set_scalar_count(2 if self._parameters.diffusivity > 0.0 else 1)
+            stepper.set_scalar_count(3 if self._parameters.diffusivity > 0.0 else 1)
         if self._parameters.pressure_mode:
             ratio = ratio * self._static_normal_stress()
         stepper.scalars[0][cells] = ratio[cells]
-        stepper.scalars[1][cells] = 0.0
+        stepper.scalars[1:][:, cells] = 0.0
         if stepper.looped:
             stepper.copy_to_ghosts(stepper.thickness, stepper.scalars)
         stepper.is_at_rest = False
@@ -790,10 +790,16 @@ class CoulombMixtureFlow(Component):
                 old * self._written_ratio[added] + (new - old) * self._kappa[added]
             ) / new
         value = ratio * sigma0 if pressure_mode else ratio
+        age = np.where(given, age, 0.0)[cells]
         stepper.scalars[0][cells] = value[cells]
-        stepper.scalars[1][cells] = np.where(given, age, 0.0)[cells]
+        stepper.scalars[1][cells] = age
+        # The deficit p_ref - p_bed is the age's (the state is a function of
+        # the fields, docs/decisions/drainage-age-mixing.md).
+        stepper.scalars[2][cells] = value[cells] * drainage_deficit(
+            age, self._first_term
+        )
         if stepper.scalar_count == 0 and np.any(stepper.scalars[0] > 0.0):
-            stepper.set_scalar_count(2 if self._parameters.diffusivity > 0.0 else 1)
+            stepper.set_scalar_count(3 if self._parameters.diffusivity > 0.0 else 1)
 
     def _undrained_ratio(self, pressure, age, sigma0):
         """The undrained lambda that p_bed = ``pressure`` stands for after
@@ -833,7 +839,7 @@ class CoulombMixtureFlow(Component):
             # bit (docs/decisions/restart.md).
             kept = core & (sigma0[window] > 0.0)
             old, s0 = pressure[window][kept], sigma0[window][kept]
-            age = stepper.scalars[1][window][kept] if stepper.scalar_count == 2 else 0.0
+            age = stepper.scalars[1][window][kept] if stepper.scalar_count == 3 else 0.0
             value = self._undrained_ratio(old, np.broadcast_to(age, old.shape), s0)
             if self._parameters.pressure_mode:
                 value = value * s0
@@ -847,7 +853,7 @@ class CoulombMixtureFlow(Component):
         else:
             pressure[window][core] = 0.0
             self._written_ratio[window][core] = 0.0
-        if stepper.scalar_count == 2:
+        if stepper.scalar_count == 3:
             at_node[_AGE_FIELD].reshape(self._shape)[window] = np.where(
                 core, stepper.scalars[1][window], 0.0
             )
@@ -914,7 +920,7 @@ class CoulombMixtureFlow(Component):
         cells[r0:r1, c0:c1] = self._kinds[r0:r1, c0:c1] == CORE
         pressure = at_node["mass_flow__basal_pore_pressure"].reshape(self._shape)
         given = cells & (pressure > 0.0)
-        if stepper.scalar_count == 2:
+        if stepper.scalar_count == 3:
             given |= cells & (at_node[_AGE_FIELD].reshape(self._shape) > 0.0)
         if np.any(given):
             self._read_pore_pressure(given, given)

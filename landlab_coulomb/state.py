@@ -13,7 +13,8 @@ import numpy as np
 #: The conserved state of one Runge-Kutta stage: vertical thickness ``H`` (m),
 #: the horizontal components of the bed-tangent velocity (m/s), and the
 #: transported scalars ``(n, nrows, ncols)``: the undrained pore pressure (Pa, or
-#: the ratio ``lambda``) and, when pore pressure drains, the drainage age.
+#: the ratio ``lambda``) and, when pore pressure drains, the drainage age and the
+#: deficit ``p_ref - p_bed`` (docs/decisions/drainage-age-mixing.md).
 FlowState = namedtuple("FlowState", "thickness x_velocity y_velocity scalars")
 
 #: Bed gradient (``b_x``, ``b_y``), Hessian (``b_xx``, ``b_yy``, ``b_xy``) and
@@ -53,7 +54,8 @@ StressMemory = namedtuple(
 RunningMaxima = namedtuple("RunningMaxima", "thickness speed")
 
 #: Mass sources of a stage, per unit horizontal area and time: thickness (m/s),
-#: momentum (m2/s2) and scalar content (scalar units x m/s); ``active`` False
+#: momentum (m2/s2) and scalar content (scalar units x m/s, one plane per
+#: transported scalar); ``active`` False
 #: skips them (the default: no source).
 Sources = namedtuple("Sources", "active thickness x_momentum y_momentum scalars")
 

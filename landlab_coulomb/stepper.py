@@ -93,9 +93,9 @@ class SSPRK2Stepper:
             if internal_stress
             else None
         )
-        # The undrained pore pressure (or ratio), and the drainage age when
-        # pore pressure drains.
-        self.scalars = np.zeros((2, *shape))
+        # The undrained pore pressure (or ratio), and the drainage age and
+        # deficit p_ref - p_bed when pore pressure drains.
+        self.scalars = np.zeros((3, *shape))
         self.set_scalar_count(0)
         self.bed = None
         self.thickness = self.x_velocity = self.y_velocity = None
@@ -121,7 +121,7 @@ class SSPRK2Stepper:
         self.maxima = RunningMaxima(max_thickness, max_speed)
 
     def set_scalar_count(self, count):
-        """Transport ``count`` scalars (0, 1 or 2) from now on."""
+        """Transport ``count`` scalars (0, 1 or 3) from now on."""
         shape = self.shape
         self.scalar_count = count
         self.stage_state = zeros_state(shape, count)
@@ -295,12 +295,12 @@ class SSPRK2Stepper:
 
     def drain_at_rest(self, region, duration):
         """Drain a deposit at rest for ``duration`` seconds in one step."""
-        if self.scalar_count == 2 and not is_empty(region):
+        if self.scalar_count == 3 and not is_empty(region):
             self.update_geometry(grown(region, self.shape))
             p = self.parameters
             drain_at_rest(
                 self.state, self.kinds, self.geometry.cos_theta, p.diffusivity,
-                duration, region,
+                duration, region, p.first_term,
             )  # fmt: skip
             self.copy_to_ghosts(self.scalars)
 

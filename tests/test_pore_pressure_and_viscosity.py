@@ -9,7 +9,8 @@ docstrings were measured when the test was written and set the bounds.
 
 1. Drainage of a static layer, (63): series against finite differences, the
    first-term approximation, splitting into steps, no motion, both transport
-   modes; drainage with the bed-normal thickness in a sliding slab.
+   modes; drainage with the bed-normal thickness in a sliding slab; a thin
+   drained film does not drain the thick material it mixes into.
 2. Uniform lambda, D = 0: (46) with tan(phi_bed) -> (1 - kappa) tan(phi_bed).
 3. Mangeney dam break with kappa = 0.3: "pressure" transport carries p_bed with
    the material, (59); "ratio" transport carries lambda.
@@ -254,6 +255,74 @@ def test_static_layer_drainage_splits_exactly(mode):
         one = results["one", t_end]
         for label in ("many", "uneven"):
             assert np.max(np.abs(results[label, t_end] - one)) <= 1e-12 * LAYER_KAPPA
+
+
+FILM_D = 1e-4  # m2/s
+FILM_KAPPA = 0.8
+
+
+def _film_and_body(mode):
+    """A 0.1 mm film trailing a 0.5 m body, both at 2 m/s (issue 9): a 3 x 160
+    strip of 0.1 m cells on flat ground, film over 0.2-2.2 m, body over
+    2.2-4.2 m, phi_bed = 10 deg, D = 1e-4 m2/s, kappa = 0.8; 1.5 s.
+
+    Returns ``(h, lam, exact)`` along the middle row: the thickness, lambda and
+    (63) for each cell's own thickness and the elapsed time.
+    """
+    grid = RasterModelGrid((3, 160), xy_spacing=0.1)
+    grid.set_closed_boundaries_at_grid_edges(False, True, False, True)
+    grid.add_zeros("topographic__elevation", at="node")
+    x = grid.x_of_node
+    h = np.where((x > 0.2) & (x <= 2.2), 1e-4, 0.0)
+    h = np.where((x > 2.2) & (x < 4.2), 0.5, h)
+    h[grid.status_at_node != grid.BC_NODE_IS_CORE] = 0.0
+    grid.add_field("mass_flow__thickness", h, at="node")
+    grid.add_field("mass_flow__x_velocity", np.where(h > 0.0, 2.0, 0.0), at="node")
+    flow = _flow(
+        grid,
+        bed_friction_angle=10.0,
+        internal_friction_angle=10.0,
+        pore_pressure_ratio=FILM_KAPPA,
+        hydraulic_diffusivity=FILM_D,
+        pore_pressure_transport=mode,
+    )
+    flow.run_one_step(1.5)
+    row = grid.nodes[1]
+    h = grid.at_node["mass_flow__thickness"][row]
+    p = grid.at_node["mass_flow__basal_pore_pressure"][row]
+    lam = p / (RHO * G * np.where(h > 0.0, h, 1.0))
+    exact = an.basal_pore_pressure_ratio(h, flow.time, FILM_D, FILM_KAPPA)
+    return h, lam, exact
+
+
+def test_thin_drained_film_does_not_drain_thick_material():
+    """A 0.1 mm film trailing a 0.5 m body at 2 m/s (``_film_and_body``).
+
+    The film drains within a step (h / sqrt(4 D t) = 0.005 at 1 s); the body's
+    tail runs back over it and its front over the dry bed, so cells mix a
+    little drained material into much undrained material. Mixed like pressure
+    (59), that lowers lambda by about the drained mass fraction; with the
+    drainage age D t / h^2 (1e4 per second in the film) mass-averaged, the
+    mixture was as old as the film: lambda = 0 in a 0.114 m cell of the front
+    and 0.20 in a 0.076 m cell of the tail, where (63) gives kappa
+    (``docs/decisions/drainage-age-mixing.md``). Every cell thicker than 7 cm
+    (h / sqrt(4 D t) > 2.8, (63) within 5e-5 of kappa) is within 1 % of (63)
+    for its own thickness and elapsed time. Measured (77 cells): 0.57 % at
+    most (a 0.073 m cell of the front), <= 1.8e-5 in the 0.11-0.12 m cells;
+    before, 1.0 (lambda = 0) in 22 of them. With "pressure" transport lambda
+    >= 0.9995 there (before: 0 at the front, 0.019 in a 0.074 m tail cell).
+    """
+    h, lam, exact = _film_and_body("ratio")
+    thick = h > 0.07
+    assert np.count_nonzero(thick) > 20
+    assert np.any(np.abs(h[thick] - 0.115) < 0.005)
+    error = np.abs(lam[thick] - exact[thick]) / exact[thick]
+    assert error.max() <= 0.01, (h[thick][error.argmax()], error.max())
+    # "pressure" carries p_bed, and the body thins four- to sevenfold, which
+    # lifts lambda_ref to liquefaction: only the bound from below holds.
+    h, lam, exact = _film_and_body("pressure")
+    thick = h > 0.07
+    assert np.all(lam[thick] >= 0.99 * exact[thick])
 
 
 # ---------------------------------------------------------------------------
@@ -1324,7 +1393,7 @@ def test_skipping_drainage_changes_nothing(mode):
     drained, flow_drained = _shortcut_scene(True, diffusivity=0.01, mode=mode)
     assert (
         flow_still._stepper.scalar_count == 1
-        and flow_drained._stepper.scalar_count == 2
+        and flow_drained._stepper.scalar_count == 3
     )
     for a, b in zip(_flow_part(still), _flow_part(drained), strict=True):
         assert np.array_equal(a, b)

@@ -31,7 +31,11 @@ from ..physics.gravity import (
     reconstructed_bed_slope,
 )
 from ..physics.lateral_viscosity import lateral_viscous_force
-from ..physics.pore_pressure import aged, clipped_pore_pressure, pore_pressure_ratio
+from ..physics.pore_pressure import (
+    clipped_pore_pressure,
+    pore_pressure_ratio,
+    settle_drainage,
+)
 from ..physics.sources import add_mass_and_momentum, add_scalar
 from ..raster.neighbours import CLOSED, CORE, OPEN, is_wet
 from .fluxes import add_outflow, flux_divergence, scalar_flux_divergence
@@ -194,6 +198,7 @@ def explicit_update(
                 moved_row[i] += 1
 
             # Pore pressure moves with the material (59) and drains (63).
+            undrained = 0.0
             for k in range(ns):
                 s_in = state_in.scalars[k, r, c]
                 content = h_in * s_in - dt * (
@@ -213,16 +218,23 @@ def explicit_update(
                     total = a0 * h_base * base.scalars[k, r, c] + a1 * content
                     value = total / h_out if h_out > 0.0 else 0.0
                 if k == 0:
+                    undrained = value
                     value, clipped = clipped_pore_pressure(
                         value, g0, h_out, parameters.pressure_mode, parameters.density
                     )
                     clipped_row[i] += clipped
-                elif last and parameters.diffusivity > 0.0 and h_out > 0.0:
-                    value = aged(
-                        value, parameters.diffusivity, dt,
-                        geometry.cos_theta[r, c] * h_out,
-                    )  # fmt: skip
                 out_s[k, r, c] = value
+            if ns == 3:
+                # The age mixes like pressure, through the deficit, and drains
+                # in the stage that ends the step
+                # (docs/decisions/drainage-age-mixing.md).
+                increment = 0.0
+                if last and h_out > 0.0:
+                    h_normal = geometry.cos_theta[r, c] * h_out
+                    increment = parameters.diffusivity * dt / (h_normal * h_normal)
+                settle_drainage(
+                    out_s, r, c, undrained, increment, parameters.first_term
+                )
 
             wet = is_wet(h_out, dry)
             out_u[r, c] = qx / h_out if wet else 0.0

@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+from landlab_coulomb.analytic import basal_pore_pressure_ratio
 from landlab_coulomb.fv.riemann import cfl_rate
 from landlab_coulomb.physics.coulomb_friction import effective_friction_coefficient
 from landlab_coulomb.physics.earth_pressure import (
@@ -23,9 +24,14 @@ from landlab_coulomb.physics.gravity import (
 )
 from landlab_coulomb.physics.kinematics import along_bed_speed
 from landlab_coulomb.physics.pore_pressure import (
+    age_at_deficit,
     aged,
     clipped_pore_pressure,
+    deficit_at_age,
+    mixed_age,
     pore_pressure_ratio,
+    ratio_at_age,
+    settle_drainage,
 )
 from landlab_coulomb.physics.transverse_shear import shear_force_bound
 from landlab_coulomb.raster.bed_geometry import cos_slope
@@ -238,6 +244,98 @@ def test_aged():
     h = 0.4 * COS30
     assert aged(0.1, 1e-3, 6.0, h) == pytest.approx(0.15, rel=1e-14)
     assert aged(0.1, 0.0, 6.0, h) == 0.1
+
+
+@pytest.mark.parametrize("first_term", [False, True])
+def test_deficit_at_age(first_term):
+    """1 - r of (63) without cancellation: 2 (erfc(xi) - erfc(3 xi)) by hand
+    where r rounds to 1 (xi = 8, 20: 1 - ratio_at_age is 0), 1 - r where it
+    does not; 0 at age 0, 1 (first term) below xi = 0.5."""
+    for xi in (8.0, 20.0):
+        age = 0.25 / xi**2
+        by_hand = 2.0 * (math.erfc(xi) - (0.0 if first_term else math.erfc(3 * xi)))
+        assert deficit_at_age(age, first_term) == pytest.approx(by_hand, rel=1e-14)
+        assert 1.0 - ratio_at_age(age, first_term) == 0.0
+    for age in (0.05, 0.5):
+        assert deficit_at_age(age, first_term) == pytest.approx(
+            1.0 - ratio_at_age(age, first_term), rel=1e-14
+        )
+    assert deficit_at_age(0.0, first_term) == 0.0
+    assert deficit_at_age(4.0, True) == 1.0
+
+
+@pytest.mark.parametrize("first_term", [False, True])
+def test_age_at_deficit_inverts_63(first_term):
+    """The age back from the deficit of (63), from analytic (the erfc series,
+    independent of the kernels) where 1 - r is well above round-off, and round
+    trips through deficit_at_age down to xi = 21 (deficit 1e-193); with or
+    without a guess. Measured: <= 2.2e-16 relative from the kernels' deficit,
+    <= 6e-14 from the analytic one (its own round-off)."""
+    h, d = 1.0, 1.0
+    for xi in (0.6, 1.0, 2.0, 3.0):
+        t = h**2 / (4.0 * d * xi**2)
+        if first_term:
+            deficit = 2.0 * math.erfc(xi)
+        else:
+            deficit = 1.0 - float(basal_pore_pressure_ratio(h, t, d))
+        age = d * t / h**2
+        assert age_at_deficit(deficit, first_term, 0.0) == pytest.approx(age, rel=1e-12)
+    ages = np.geomspace(0.25 / 21.0**2, 0.99 if first_term else 2.0, 200)
+    for age in ages:
+        deficit = deficit_at_age(age, first_term)
+        for guess in (0.0, 0.9 * age, 1.1 * age, 1e4):
+            back = age_at_deficit(deficit, first_term, guess)
+            assert back == pytest.approx(age, rel=1e-13), (age, guess)
+    # First term: the gap between 1 - 2 erfc(0.5) and 0 gives xi = 0.5.
+    assert age_at_deficit(0.97, True, 0.0) == 1.0
+
+
+def test_mixed_age_single_parcel_keeps_its_age():
+    """A single parcel's age, whose deficit is the transported one to
+    round-off, is kept bit for bit, however small its deficit (xi = 500: it
+    underflows, and the age is all there is)."""
+    for age in (1e-6, 1e-3, 0.02, 0.3, 3.0, 40.0):
+        deficit = deficit_at_age(age, False)
+        for fraction in (deficit, deficit * (1.0 + 4e-16), deficit * (1.0 - 4e-16)):
+            assert mixed_age(age, fraction, False) == age
+
+
+def test_mixed_age_follows_the_deficit():
+    """Two parcels mixed by mass: 0.999 of a young body (xi = 5, deficit
+    3e-12) and 0.001 of a drained film (age 1e4, deficit 1). The mass-averaged
+    age, 10, would drain the body; the age of the mixed deficit (1e-3 + 3e-12,
+    xi = 2.46, age 0.041) is the one returned. Two parcels both too young for
+    a representable deficit (xi = 40, 50) keep the mass-averaged age."""
+    body, film = 0.25 / 25.0, 1e4
+    fraction = 0.999 * deficit_at_age(body, False) + 0.001 * deficit_at_age(film, False)
+    age = mixed_age(0.999 * body + 0.001 * film, fraction, False)
+    assert deficit_at_age(age, False) == pytest.approx(fraction, rel=1e-12)
+    assert age == pytest.approx(0.0413, rel=1e-3)
+    young = 0.5 * (0.25 / 40.0**2 + 0.25 / 50.0**2)
+    two = 0.5 * (deficit_at_age(0.25 / 40.0**2, False) + 0.0)
+    assert mixed_age(young, two, False) == young
+
+
+def test_settle_drainage():
+    """In place on (reference, age, deficit): the clip of the reference keeps
+    the drained fraction; an increment ages the cell and the deficit follows;
+    without an increment a consistent cell is unchanged; without pressure the
+    deficit is 0 and the age still advances."""
+    age = 0.02
+    fraction = deficit_at_age(age, False)
+    cell = np.array([[[0.9]], [[age]], [[1.2 * fraction]]])  # clipped from 1.2
+    settle_drainage(cell, 0, 0, 1.2, 0.0, False)
+    assert cell[1, 0, 0] == age
+    assert cell[2, 0, 0] == pytest.approx(0.9 * fraction, rel=1e-15)
+    settle_drainage(cell, 0, 0, 0.9, 0.01, False)
+    assert cell[1, 0, 0] == age + 0.01
+    assert cell[2, 0, 0] == 0.9 * deficit_at_age(age + 0.01, False)
+    kept = cell.copy()
+    settle_drainage(cell, 0, 0, 0.9, 0.0, False)
+    assert np.array_equal(cell, kept)
+    empty = np.array([[[0.0]], [[age]], [[0.0]]])
+    settle_drainage(empty, 0, 0, 0.0, 0.5, False)
+    assert empty[1, 0, 0] == age + 0.5 and empty[2, 0, 0] == 0.0
 
 
 # -- physics.kinematics ------------------------------------------------------------
