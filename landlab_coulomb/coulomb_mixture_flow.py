@@ -790,14 +790,15 @@ class CoulombMixtureFlow(Component):
                 old * self._written_ratio[added] + (new - old) * self._kappa[added]
             ) / new
         value = ratio * sigma0 if pressure_mode else ratio
-        age = np.where(given, age, 0.0)[cells]
         stepper.scalars[0][cells] = value[cells]
-        stepper.scalars[1][cells] = age
-        # The deficit p_ref - p_bed is the age's (the state is a function of
-        # the fields, docs/decisions/drainage-age-mixing.md).
-        stepper.scalars[2][cells] = value[cells] * drainage_deficit(
-            age, self._first_term
-        )
+        if self._parameters.diffusivity > 0.0:
+            age = np.where(given, age, 0.0)[cells]
+            stepper.scalars[1][cells] = age
+            # The deficit p_ref - p_bed is the age's (the state is a function
+            # of the fields, docs/decisions/drainage-age-mixing.md).
+            stepper.scalars[2][cells] = value[cells] * drainage_deficit(
+                age, self._first_term
+            )
         if stepper.scalar_count == 0 and np.any(stepper.scalars[0] > 0.0):
             stepper.set_scalar_count(3 if self._parameters.diffusivity > 0.0 else 1)
 

@@ -94,8 +94,8 @@ class SSPRK2Stepper:
             else None
         )
         # The undrained pore pressure (or ratio), and the drainage age and
-        # deficit p_ref - p_bed when pore pressure drains.
-        self.scalars = np.zeros((3, *shape))
+        # deficit p_ref - p_bed when pore pressure drains (only then).
+        self.scalars = np.zeros((3 if parameters.diffusivity > 0.0 else 1, *shape))
         self.set_scalar_count(0)
         self.bed = None
         self.thickness = self.x_velocity = self.y_velocity = None

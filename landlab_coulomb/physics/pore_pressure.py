@@ -55,6 +55,10 @@ _NEWTON_STEPS = 40
 # m^2 / (4 xi^2) <= m^2 (xi >= 0.5; less on the nearly linear eigenfunction
 # side): from 3e-7 the step lands within 1e-13, inside the mixing tolerance.
 _LAST_STEP = 3e-7
+# Where a cell's age is recovered in the flow (mixed_age), a step from 1e-5 is
+# the last: it leaves the deficit within about 1e-10 of the carried one, and
+# saves the evaluation that would confirm it.
+_MIXED_LAST_STEP = 1e-5
 # Mixing of drainage ages (docs/decisions/drainage-age-mixing.md): an age whose
 # deficit is off the transported one by more than round-off takes the deficit's
 # age; a deficit below the floor (xi > 21, age < 5.5e-4, far from any visible
@@ -199,25 +203,41 @@ def _erfc_deficit_and_slope(xi, terms):
     return 2.0 * value, 4.0 / math.sqrt(math.pi) * slope
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def _erfc_far(deficit):
+    """2 erfc(xi) ~ 2 exp(-xi^2) / (sqrt(pi) xi) with the 1 / xi left out,
+    inverted: at or right of the xi where the erfc form of ``1 - r`` is
+    ``deficit``."""
+    return math.sqrt(max(-math.log(0.5 * math.sqrt(math.pi) * deficit), 0.25))
+
+
 @njit(cache=True, error_model="numpy")
-def _xi_at_erfc_deficit(deficit, terms, guess):
-    """xi >= 0.5 where the erfc form of ``1 - r`` is ``deficit``: Newton on its
-    logarithm, from ``guess`` where it lies below the start of the asymptotic
-    form. The logarithm is concave in xi, so after at most one step the
-    iterates fall monotonically onto the root from its right."""
-    # 2 erfc(xi) ~ 2 exp(-xi^2) / (sqrt(pi) xi) with the 1 / xi left out: at or
-    # right of the root.
-    far = math.sqrt(max(-math.log(0.5 * math.sqrt(math.pi) * deficit), 0.25))
-    xi = guess if _SERIES_SWITCH <= guess <= far else far
+def _erfc_newton(deficit, terms, xi, value, slope, far, last_step):
+    """Newton on the logarithm of the erfc form of ``1 - r`` towards
+    ``deficit``, from ``xi`` where it is ``value`` with derivative ``slope``.
+    The logarithm is concave in xi, so after at most one step the iterates
+    fall monotonically onto the root from its right; a step from a mismatch
+    below ``last_step`` is the last."""
     target = math.log(deficit)
     for _ in range(_NEWTON_STEPS):
-        value, slope = _erfc_deficit_and_slope(xi, terms)
         mismatch = math.log(value) - target
         # Bounded where 1 - r is representable.
         xi = min(max(xi - mismatch * value / slope, _SERIES_SWITCH), far + 1.0)
-        if abs(mismatch) <= _LAST_STEP:
+        if abs(mismatch) <= last_step:
             break
+        value, slope = _erfc_deficit_and_slope(xi, terms)
     return xi
+
+
+@njit(cache=True, error_model="numpy")
+def _xi_at_erfc_deficit(deficit, terms, guess):
+    """xi >= 0.5 where the erfc form of ``1 - r`` is ``deficit``: Newton on its
+    logarithm (:func:`_erfc_newton`), from ``guess`` where it lies below the
+    start of the asymptotic form."""
+    far = _erfc_far(deficit)
+    xi = guess if _SERIES_SWITCH <= guess <= far else far
+    value, slope = _erfc_deficit_and_slope(xi, terms)
+    return _erfc_newton(deficit, terms, xi, value, slope, far, _LAST_STEP)
 
 
 @njit(cache=True, error_model="numpy")
@@ -299,10 +319,25 @@ def mixed_age(age, fraction, first_term):
     >>> round(mixed_age(10.0, 1e-3, False), 4)  # a drained film mixed in
     0.0413
     """
+    target = min(max(fraction, _DEFICIT_FLOOR), _LARGEST_DEFICIT)
+    if not first_term and age > 0.0 and target <= _DEFICIT_AT_SWITCH:
+        xi = 0.5 / math.sqrt(age)
+        if xi >= _SERIES_SWITCH:
+            # The check's evaluation (the sum of deficit_at_age, in the same
+            # order, with its slope) is Newton's first.
+            value, slope = _erfc_deficit_and_slope(xi, _TERMS)
+            value = min(max(value, 0.0), 1.0)
+            if abs(value - fraction) <= _MIXING_TOLERANCE * fraction + _DEFICIT_FLOOR:
+                return age
+            far = _erfc_far(target)
+            if xi > far or value <= 0.0:
+                xi = far
+                value, slope = _erfc_deficit_and_slope(xi, _TERMS)
+            xi = _erfc_newton(target, _TERMS, xi, value, slope, far, _MIXED_LAST_STEP)
+            return 0.25 / (xi * xi)
     deficit = deficit_at_age(age, first_term)
     if abs(deficit - fraction) <= _MIXING_TOLERANCE * fraction + _DEFICIT_FLOOR:
         return age
-    target = min(max(fraction, _DEFICIT_FLOOR), _LARGEST_DEFICIT)
     return age_at_deficit(target, first_term, age)
 
 
