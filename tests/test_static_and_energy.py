@@ -83,23 +83,13 @@ def test_stable_cone_is_bit_for_bit_static_order2(tilt):
     assert flow.volume == volume and flow.outflow_volume == 0.0
 
 
-@pytest.mark.parametrize(
-    "tilt",
-    [
-        STABLE_CONES[0],
-        pytest.param(
-            STABLE_CONES[1],
-            marks=pytest.mark.xfail(
-                strict=True,
-                reason="order 1 on a 5 degree tilt: a thin downhill rim cell still "
-                "slumps by about 0.02 m before it stops (flat ground is exact)",
-            ),
-        ),
-    ],
-)
+@pytest.mark.parametrize("tilt", STABLE_CONES)
 def test_stable_cone_is_bit_for_bit_static_order1(tilt):
     """DESIGN section 5 asks for a bit-for-bit static pile without naming an
-    order; the same scene as above at order=1."""
+    order; the same scene as above at order=1. The tilted case was a strict
+    xfail ("a thin downhill rim slumps about 2 cm") whose parameter was
+    wrapped twice, so it "failed" with a TypeError and hid that it holds
+    (measured: H unchanged bit for bit after 20 s, 788 sub-steps)."""
     phi = 30.0
     slope = 0.6 * math.tan(math.radians(phi))
     grid, flow, H = _cone_scene(41, 0.5, slope, phi, H0=2.0, tilt_deg=tilt, order=1)
