@@ -141,6 +141,18 @@ def test_frictionless_cap_at_30_degrees_to_the_grid(zeta, bound):
     assert abs(length - errors[0.0][0]) < 0.012
 
 
+@pytest.mark.slow
+def test_frictionless_cap_at_30_degrees_to_the_grid_within_3_percent():
+    """The closed-form bound of item 1 at 30 degrees to the grid: the 35 degree
+    band of the test above at 1 m cells is within 3 % of the closed form
+    (measured: L +2.48 %, along the grid +1.89 %; before the fall-line frame
+    of the shear, -3.6 % at 2 m)."""
+    case = (35.0, 0.0, 30.0, "coulomb")
+    length, centroid = _relative_to_cap(*cap_on_band(*case, 30.0, spacing=1.0), *case)
+    assert abs(length) < 0.03
+    assert abs(centroid) < 0.005
+
+
 @pytest.mark.parametrize("closure", ["coulomb", "hydrostatic"])
 def test_cap_with_friction_at_35_degrees(closure):
     """Item 2: the 35/20 deg cap (phi_int = 35; k_act = 0.520) with both
