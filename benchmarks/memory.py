@@ -66,6 +66,7 @@ def measure(n, closure, package=None):
     out = subprocess.run(
         [sys.executable, "-c", _CHILD, str(n), closure],
         check=True, capture_output=True, text=True, env=env,
+        cwd=package,  # "-c" puts the working directory first on sys.path
     )  # fmt: skip
     growth, arrays = (float(word) for word in out.stdout.split()[-2:])
     return {"peak_rss_growth": growth, "component_arrays": arrays}
