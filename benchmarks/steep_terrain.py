@@ -36,13 +36,11 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
 
 from test_steep_terrain import (  # noqa: E402
+    _cap_errors,
     _relative_to_cap,
     cap_on_band,
-    cap_on_strip,
 )
 from test_verification_exact import _mangeney_l1  # noqa: E402
-
-from landlab_coulomb import analytic as an  # noqa: E402
 
 CAPS = [
     (20.0, 12.0, 30.0, "coulomb"),
@@ -62,18 +60,21 @@ DAM_BREAKS = [
 ]
 
 
-def cap_errors(zeta, delta, phi_int, closure, spacing):
-    k = (
-        an.earth_pressure_coefficients(phi_int, delta)[0]
-        if closure == "coulomb"
-        else 1.0
-    )
-    args = (8.0, 50.0, 5.0, zeta, delta, k)
-    length, centroid = cap_on_strip(zeta, delta, phi_int, closure, spacing=spacing)
-    return (
-        length / float(an.savage_hutter_cap_half_length(*args)) - 1.0,
-        centroid / float(an.savage_hutter_cap_centroid(*args)) - 1.0,
-    )
+def _errors_over(row, label, spacings, errors_at):
+    """Fill ``row`` with ``errors_at(spacing)`` = (L, centroid) relative errors
+    at each spacing, printing each with its time."""
+    row.update(length_error=[], centroid_error=[])
+    for spacing in spacings:
+        start = time.perf_counter()
+        length, centroid = errors_at(spacing)
+        row["length_error"].append(length)
+        row["centroid_error"].append(centroid)
+        print(
+            f"{label}, {spacing:g} m: L {100 * length:+.2f} %, centroid "
+            f"{100 * centroid:+.2f} % ({time.perf_counter() - start:.0f} s)",
+            flush=True,
+        )
+    return row
 
 
 def main():
@@ -84,39 +85,27 @@ def main():
     band_spacings = (1.0,) if options.quick else (2.0, 1.0)
     record = {"spacings_m": spacings, "caps": [], "dam_breaks": []}
     record.update(band_spacings_m=band_spacings, bands=[])
-    for zeta, delta, phi_int, closure in CAPS:
-        row = dict(slope=zeta, bed_friction=delta, internal_friction=phi_int,
-                   closure=closure, length_error=[], centroid_error=[])  # fmt: skip
-        for spacing in spacings:
-            start = time.perf_counter()
-            length, centroid = cap_errors(zeta, delta, phi_int, closure, spacing)
-            row["length_error"].append(length)
-            row["centroid_error"].append(centroid)
-            print(
-                f"cap {zeta:g}/{delta:g}/{phi_int:g} {closure}, {spacing:g} m: "
-                f"L {100 * length:+.2f} %, centroid {100 * centroid:+.2f} % "
-                f"({time.perf_counter() - start:.0f} s)",
-                flush=True,
-            )
-        record["caps"].append(row)
+    for case in CAPS:
+        row = dict(slope=case[0], bed_friction=case[1], internal_friction=case[2],
+                   closure=case[3])  # fmt: skip
+        label = f"cap {case[0]:g}/{case[1]:g}/{case[2]:g} {case[3]}"
+        record["caps"].append(
+            _errors_over(row, label, spacings, lambda dx, c=case: _cap_errors(*c, dx))
+        )
     for case in BANDS:
         for azimuth in AZIMUTHS:
             row = dict(slope=case[0], bed_friction=case[1], internal_friction=case[2],
-                       closure=case[3], azimuth=azimuth, length_error=[],
-                       centroid_error=[])  # fmt: skip
-            for spacing in band_spacings:
-                start = time.perf_counter()
+                       closure=case[3], azimuth=azimuth)  # fmt: skip
+            label = (
+                f"band {case[0]:g}/{case[1]:g}/{case[2]:g} {case[3]}, "
+                f"azimuth {azimuth:g}"
+            )
+
+            def band_errors(spacing, case=case, azimuth=azimuth):
                 band = cap_on_band(*case, azimuth, spacing=spacing)
-                length, centroid = _relative_to_cap(*band, *case)
-                row["length_error"].append(length)
-                row["centroid_error"].append(centroid)
-                print(
-                    f"band {case[0]:g}/{case[1]:g}/{case[2]:g} {case[3]}, azimuth "
-                    f"{azimuth:g}, {spacing:g} m: L {100 * length:+.2f} %, centroid "
-                    f"{100 * centroid:+.2f} % ({time.perf_counter() - start:.0f} s)",
-                    flush=True,
-                )
-            record["bands"].append(row)
+                return _relative_to_cap(*band, *case)
+
+            record["bands"].append(_errors_over(row, label, band_spacings, band_errors))
     for theta, delta, h0, t_end in DAM_BREAKS:
         row = dict(slope=theta, bed_friction=delta, thickness=h0, time=t_end, l1=[])
         for spacing in spacings:

@@ -27,7 +27,7 @@ from .physics.basal_drag import drag_coefficient
 from .physics.basal_rheology import COULOMB
 from .physics.gravity import static_normal_stress
 from .physics.lateral_viscosity import kinematic_viscosity
-from .physics.pore_pressure import drainage_deficit, drained_fraction
+from .physics.pore_pressure import drained_fraction
 from .raster.neighbours import CLOSED, CORE, node_kinds
 from .stepper import SSPRK2Stepper
 
@@ -796,8 +796,8 @@ class CoulombMixtureFlow(Component):
             stepper.scalars[1][cells] = age
             # The deficit p_ref - p_bed is the age's (the state is a function
             # of the fields, docs/decisions/drainage-age-mixing.md).
-            stepper.scalars[2][cells] = value[cells] * drainage_deficit(
-                age, self._first_term
+            stepper.scalars[2][cells] = value[cells] * drained_fraction(
+                age, self._first_term, True
             )
         if stepper.scalar_count == 0 and np.any(stepper.scalars[0] > 0.0):
             stepper.set_scalar_count(3 if self._parameters.diffusivity > 0.0 else 1)

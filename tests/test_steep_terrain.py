@@ -22,6 +22,19 @@ def _moments(thickness, xi):
     return float(np.sqrt(5.0 * variance)), float(centroid)
 
 
+def _run_cap(grid, delta, phi_int, closure, **kw):
+    """Run the cap on ``grid`` for 8 s; every projection must settle."""
+    flow = CoulombMixtureFlow(
+        grid,
+        bed_friction_angle=delta,
+        internal_friction_angle=phi_int,
+        earth_pressure=closure,
+        **kw,
+    )
+    flow.run_one_step(T_END)
+    assert flow.unsettled_projection_count == 0
+
+
 def cap_on_strip(zeta, delta, phi_int, closure, edges="looped", spacing=1.0, **kw):
     """The cap on a one-row strip along the fall line (azimuth 0), uniform
     across: looped across (``edges="looped"``) or between closed edges
@@ -42,15 +55,7 @@ def cap_on_strip(zeta, delta, phi_int, closure, edges="looped", spacing=1.0, **k
     grid.add_field("topographic__elevation", -xi * np.sin(th), at="node")
     normal = H0 * np.maximum(1.0 - (xi / L0) ** 2, 0.0)
     grid.add_field("mass_flow__thickness", normal / cos_t, at="node")
-    flow = CoulombMixtureFlow(
-        grid,
-        bed_friction_angle=delta,
-        internal_friction_angle=phi_int,
-        earth_pressure=closure,
-        **kw,
-    )
-    flow.run_one_step(T_END)
-    assert flow.unsettled_projection_count == 0
+    _run_cap(grid, delta, phi_int, closure, **kw)
     core = grid.core_nodes
     return _moments(grid.at_node["mass_flow__thickness"][core], xi[core])
 
@@ -63,15 +68,7 @@ def cap_on_band(zeta, delta, phi_int, closure, azimuth, spacing=2.0, strip=4.0, 
     grid, along, across = savage_hutter_band(
         zeta, azimuth, spacing=spacing, length=L0, thickness=H0, duration=T_END
     )
-    flow = CoulombMixtureFlow(
-        grid,
-        bed_friction_angle=delta,
-        internal_friction_angle=phi_int,
-        earth_pressure=closure,
-        **kw,
-    )
-    flow.run_one_step(T_END)
-    assert flow.unsettled_projection_count == 0
+    _run_cap(grid, delta, phi_int, closure, **kw)
     thickness = grid.at_node["mass_flow__thickness"]
     middle = (np.abs(across) <= strip) & (thickness > 0.0)
     return _moments(thickness[middle], along[middle])

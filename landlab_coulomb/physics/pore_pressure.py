@@ -423,35 +423,25 @@ def aged(age, diffusivity, dt, bed_normal_thickness):
 
 
 @njit(cache=True, error_model="numpy")
-def drained_fraction(ages, first_term):
-    """``p_bed / p_ref`` of (63) for an array of drainage ages.
+def drained_fraction(ages, first_term, deficit=False):
+    """``p_bed / p_ref`` of (63) for an array of drainage ages; with
+    ``deficit``, ``1 - p_bed / p_ref`` to round-off relative to itself
+    (:func:`deficit_at_age`).
 
     Examples
     --------
     >>> import numpy as np
     >>> drained_fraction(np.array([0.0, 1.0 / 16.0]), False).round(4)
     array([1.    , 0.9906])
-    """
-    out = np.empty(ages.shape)
-    for i in range(ages.size):
-        out[i] = ratio_at_age(ages[i], first_term)
-    return out
-
-
-@njit(cache=True, error_model="numpy")
-def drainage_deficit(ages, first_term):
-    """``1 - p_bed / p_ref`` of (63) for an array of drainage ages, to
-    round-off relative to itself (:func:`deficit_at_age`).
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> drainage_deficit(np.array([0.0, 1.0 / 16.0]), False).round(4)
+    >>> drained_fraction(np.array([0.0, 1.0 / 16.0]), False, True).round(4)
     array([0.    , 0.0094])
     """
     out = np.empty(ages.shape)
     for i in range(ages.size):
-        out[i] = deficit_at_age(ages[i], first_term)
+        if deficit:
+            out[i] = deficit_at_age(ages[i], first_term)
+        else:
+            out[i] = ratio_at_age(ages[i], first_term)
     return out
 
 
