@@ -196,12 +196,17 @@ def face_fluxes(
                     for k in range(face_scalars.shape[0]):
                         face_scalars[k, r, c] = 0.0
                     continue
+                # A neighbour whose free surface lies below the cell's bed (its
+                # reconstructed depth is dry) is a free face, as a dry one is
+                # (docs/decisions/free-face-below-the-bed.md).
+                free_l = dry_r or not is_wet(hs_r, dry_thickness)
+                free_r = dry_l or not is_wet(hs_l, dry_thickness)
                 holds_l = static_l and held_at_rest(
-                    dry_l, dry_r, left, own_l, coulomb[r, c], g_l, thickness[r, c],
+                    dry_l, free_l, left, own_l, coulomb[r, c], g_l, thickness[r, c],
                     spacing,
                 )  # fmt: skip
                 holds_r = static_r and held_at_rest(
-                    dry_r, dry_l, right, own_r, coulomb[rr, cr], g_r,
+                    dry_r, free_r, right, own_r, coulomb[rr, cr], g_r,
                     thickness[rr, cr], spacing,
                 )  # fmt: skip
                 # Static-interface rule (docs/decisions/static-face-rule.md).
@@ -213,8 +218,12 @@ def face_fluxes(
                         right = own_r
                 elif holds_l and not dry_l:
                     # docs/decisions/held-cell-is-a-wall.md
+                    if free_l:
+                        mass = min(mass, 0.0)
                     right = min(right, wall_momentum_flux(h_r, -vn_r, g_r))
                 elif holds_r and not dry_r:
+                    if free_r:
+                        mass = max(mass, 0.0)
                     left = min(left, wall_momentum_flux(h_l, vn_l, g_l))
                 if mass == 0.0:
                     # docs/decisions/no-momentum-without-mass.md
