@@ -7,13 +7,17 @@ below a held cell's bed (``docs/decisions/free-face-below-the-bed.md``) it is
 at rest after 200.5 s, no outflow.
 
 Coulomb: two thick cells (2.52 m and 1.94 m, nodes 6662 and 6986) still creep
-after 150 s at 1e-3 to 1e-5 m/s, decaying by e every 60-170 s. In each stage
-the explicit update leaves them nearly at rest (1.8e-4 m/s), the
-earth-pressure projection then gives them 0.4-0.8 m/s, transmitted from
-their held neighbours' trial velocities (which have not yet met friction),
-and basal friction takes all but 1e-3 of it: a splitting of the internal
-stresses before friction, not a face rule. A strict xfail until that is
-decided.
+after 150 s at 1e-3 to 1e-5 m/s, decaying by e every 60-170 s (node 6662 alone
+at 4.2e-7 m/s at 1200 s). In each stage the explicit update leaves them nearly at rest
+(1.8e-4 m/s), the earth-pressure projection then gives them 0.4-0.8 m/s,
+shared through locked faces from their held neighbours' trial velocities
+(which have not yet met friction), and basal friction takes all but 1e-3 of
+it: the splitting of internal stresses before friction, not a face rule.
+Letting held cells enter the projection at rest (trial set aside and added
+back) stops msh2021 at 883 s but makes the L0/64 column collapse
+(test_earth_pressure_and_shear) creep until 11 s; alternating block sweeps of
+the two projections did not converge. A strict xfail until the joint
+projection is decided.
 """
 
 import numpy as np
