@@ -27,6 +27,16 @@ def _one_numba_thread():
     numba.set_num_threads(before)
 
 
+def msh2021_or_skip():
+    """The bundled msh2021 scene, or skip the test where its data is missing."""
+    from landlab_coulomb.scenes import msh2021
+
+    try:
+        return msh2021()
+    except FileNotFoundError as error:
+        pytest.skip(f"msh2021 data folder not available: {error}")
+
+
 def smooth_noise(rng, shape, amplitude, passes=3):
     """Random field smoothed by ``passes`` 5-point averages, scaled to
     ``amplitude`` (periodic, so it also suits looped grids)."""

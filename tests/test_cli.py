@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 import xarray as xr
+from conftest import msh2021_or_skip
 from landlab import NodeStatus
 
 from landlab_coulomb import cli
@@ -17,13 +18,6 @@ SUMMARY_LABELS = (
     "wall time",
     "volume balance",
 )
-
-
-def _msh2021_or_skip():
-    try:
-        return msh2021()
-    except FileNotFoundError as error:
-        pytest.skip(f"msh2021 data folder not available: {error}")
 
 
 # ---------------------------------------------------------------------------
@@ -248,7 +242,7 @@ def test_find_data_dir_reads_the_environment(tmp_path, monkeypatch):
 
 
 def test_msh2021_source():
-    grid = _msh2021_or_skip()
+    grid = msh2021_or_skip()
     folder = find_data_dir() / "msh2021"
     assert grid.shape == (122, 80)
     h = grid.at_node["mass_flow__thickness"]
@@ -267,7 +261,7 @@ def test_msh2021_source():
 
 
 def test_msh2021_bed_is_lowered_under_the_source():
-    grid = _msh2021_or_skip()
+    grid = msh2021_or_skip()
     from landlab.io import esri_ascii
 
     with open(find_data_dir() / "msh2021" / "pre_runout_DEM.asc") as stream:
@@ -281,7 +275,7 @@ def test_msh2021_bed_is_lowered_under_the_source():
 
 
 def test_msh2021_closed_last_column():
-    grid = _msh2021_or_skip()
+    grid = msh2021_or_skip()
     status = grid.status_at_node.reshape(grid.shape)
     assert np.all(status[:, -1] == NodeStatus.CLOSED)
     assert not np.any(status[1:-1, 1:-1] == NodeStatus.CLOSED)
@@ -290,7 +284,7 @@ def test_msh2021_closed_last_column():
 
 
 def test_msh2021_observed_change():
-    grid = _msh2021_or_skip()
+    grid = msh2021_or_skip()
     observed = grid.at_node["observed__elevation_change"]
     assert int((observed != 0).sum()) == 224
     assert int(grid.at_node["landslide__source"].sum()) == 30

@@ -22,18 +22,11 @@ projection is decided.
 
 import numpy as np
 import pytest
+from conftest import msh2021_or_skip
 
 from landlab_coulomb import CoulombMixtureFlow
-from landlab_coulomb.scenes import msh2021
 
 pytestmark = pytest.mark.slow
-
-
-def _msh2021_or_skip():
-    try:
-        return msh2021()
-    except FileNotFoundError as error:
-        pytest.skip(f"msh2021 data folder not available: {error}")
 
 
 @pytest.mark.parametrize(
@@ -51,7 +44,7 @@ def _msh2021_or_skip():
     ],
 )
 def test_msh2021_comes_to_rest(closure):
-    scene = _msh2021_or_skip()
+    scene = msh2021_or_skip()
     grid = scene[0] if isinstance(scene, tuple) else scene
     flow = CoulombMixtureFlow(grid, earth_pressure=closure)
     volume = flow.volume
