@@ -321,3 +321,29 @@ def test_vertical_walled_block_steeper_than_phi_collapses(order):
     )
     flow.run_one_step(5.0)
     assert not np.array_equal(h, before)
+
+
+def test_slow_coulomb_layer_comes_to_rest():
+    """The transverse shear adds no kinetic energy: a fully wet 1-1.5 m layer
+    on a wavy bed (mean slope 0.05, bumps of 2 m) with phi_bed = 5 deg, whose
+    fall lines lie off the grid axes, comes to rest under the Coulomb closure.
+    With the fall-line frame's extension as an unclamped target the shear
+    drove it: its kinetic energy grew from 9e-7 to 2.7e-6 m4/s2 per unit
+    density over 6 s, 60-75 cells creeping at up to 4.6e-4 m/s (measured on
+    this scene); with the target clamped to the trial strain it is at rest
+    after 0.5 s."""
+    n = 128
+    grid = RasterModelGrid((n, n), xy_spacing=1.0)
+    x, y = grid.x_of_node, grid.y_of_node
+    centre = 0.5 * (n - 1)
+    bump = np.exp(-((x - centre) ** 2 + (y - centre) ** 2) / (0.03 * n * n))
+    grid.add_field(
+        "topographic__elevation",
+        0.05 * x + 2.0 * np.sin(x / 20.0) * np.cos(y / 15.0),
+        at="node",
+    )
+    grid.add_field("mass_flow__thickness", 1.0 + 0.5 * bump, at="node")
+    grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
+    flow = CoulombMixtureFlow(grid, bed_friction_angle=5.0, earth_pressure="coulomb")
+    assert flow.run_until_rest(6.0) < 6.0
+    assert flow.is_at_rest

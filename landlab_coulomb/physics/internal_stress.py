@@ -18,8 +18,8 @@ F_{j+1/2})``, and the forces solve the bounded problem of
 are the Coulomb rules on every face: active while extending, passive while
 compressing, locked otherwise. The projection conserves momentum and never adds
 kinetic energy; the shear's target is the grid shear rate of the fall-line
-frame's extension rather than 0 (:func:`subtract_frame_extension`), and it
-adds none relative to that extension.
+frame's extension rather than 0, clamped to the trial strain
+(:func:`subtract_frame_extension`), so that it adds none either.
 
 A closed neighbour is an immovable wall for the normal force, and free-slip for
 the shear unless ``rough_walls``; a dry neighbour ends the chain freely, and so
@@ -127,14 +127,19 @@ def subtract_frame_extension(
 ):
     """Take ``spacing`` times the mean ``extension`` of its two cells from the
     strain of each face between two chain cells (all faces if ``cyclic``;
-    the end faces of an open chain border the outside, at rest)."""
+    the end faces of an open chain border the outside, at rest), at most the
+    strain itself and only of its sign: the target lies between 0 and the
+    trial strain, so the shear force still opposes the face's relative
+    motion and adds no kinetic energy."""
     first, stop = (0, n) if cyclic else (1, n)
     for f in range(first, stop):
         low_r, low_c = chain_cell(direction, line, start - 1 + f, period)
         high_r, high_c = chain_cell(direction, line, start + f, period)
         rate = extension[low_r, low_c] + extension[high_r, high_c]
         if rate != 0.0:
-            strain[f] -= spacing * (0.5 * rate)
+            offset = spacing * (0.5 * rate)
+            trial = strain[f]
+            strain[f] -= min(max(offset, min(trial, 0.0)), max(trial, 0.0))
 
 
 @njit(cache=True, error_model="numpy")

@@ -9,8 +9,7 @@ with ``k P = P + F`` from the face's earth-pressure force ``F`` and ``cos(theta)
 because (30)'s ``rho g_z h^2`` is written on the bed-normal thickness
 ``h = cos(theta) H``. It is applied in the dissipative form, as the bounded
 projection of :mod:`.internal_stress`: it moves momentum from faster to slower
-columns and never adds kinetic energy relative to the frame's pure extension
-(``docs/theory.md``, the erratum).
+columns and never adds kinetic energy (``docs/theory.md``, the erratum).
 
 (30) resists shear in the fall-line frame (``s`` down the fall line, ``n``
 across it), not in the grid's. A pure normal strain rate of that frame,
@@ -21,7 +20,8 @@ across it), not in the grid's. A pure normal strain rate of that frame,
 so a face's tangential velocity difference carries ``spacing`` times that
 much extension, which (30) must not resist. :func:`frame_extension_rate` gives
 it from the velocity gradient of a cell, :func:`frame_extension_field` on the
-wet cells, and the projection targets it instead of zero
+wet cells, and the projection targets it instead of zero, clamped to the
+face's trial strain so that the force still opposes the relative motion
 (``docs/decisions/earth-pressure-metric.md``).
 """
 
