@@ -59,9 +59,11 @@ def main(argv=None):
         for threads in args.threads:
             old = statistics.median(samples[("baseline", closure), threads])
             new = statistics.median(samples[("this", closure), threads])
+            # A flow that came to rest takes no sub-steps and has no throughput.
+            ratio = f"{new / old:.3f}" if old > 0.0 else "none (baseline at rest)"
             print(
                 f"{closure:12s} {threads} thread(s): baseline {old / 1e6:.3f} M/s, "
-                f"this {new / 1e6:.3f} M/s, ratio {new / old:.3f}"
+                f"this {new / 1e6:.3f} M/s, ratio {ratio}"
             )
 
 
