@@ -43,7 +43,7 @@ class NumbaCPU:
 
     def transverse_shear_pass(
         self, direction, state_out, coefficients, kinds, materials, geometry,
-        memory, parameters, dt, region, cross, extension=None,
+        memory, parameters, dt, region, cross, extension,
     ):  # fmt: skip
         """Transverse shear (30) on the velocity component tangential to the
         faces of ``direction`` (the metric part as in
