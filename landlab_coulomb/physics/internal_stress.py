@@ -161,9 +161,10 @@ def assemble_chain(
     ``extension`` (shear only; None: none): each cell's grid shear rate from
     the fall-line frame's normal strain
     (:func:`.transverse_shear.frame_extension_field`). Each face between two
-    chain cells subtracts ``spacing`` times its mean from the strain, so that
-    the shear (30) resists only the frame's shear and a locked face keeps the
-    extension (``docs/theory.md``).
+    chain cells subtracts ``spacing`` times its mean from the strain, clamped
+    between 0 and the trial strain (:func:`subtract_frame_extension`), so that
+    the shear (30) resists the frame's shear, a locked face keeps the extension
+    and the force still opposes the relative motion (``docs/theory.md``).
     """
     # docs/decisions/named-state.md: arrays out of their containers once.
     g0, ratio = coefficients.normal_gravity, coefficients.pore_pressure_ratio
