@@ -36,10 +36,10 @@ class KPassWaveSpeed(NumbaCPU):
 
     def basal_update(
         self, dt_project, state_in, state_out, kinds, geometry,
-        stage_coefficients, materials, parameters, region,
+        stage_coefficients, materials, parameters, region, record=None,
     ):  # fmt: skip
         materials = materials._replace(k_active=materials.k_passive)
         return basal_update(
             dt_project, state_in, state_out, kinds, geometry, stage_coefficients,
-            materials, parameters, region,
+            materials, parameters, region, record,
         )  # fmt: skip

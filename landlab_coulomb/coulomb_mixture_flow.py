@@ -475,8 +475,12 @@ class CoulombMixtureFlow(Component):
     def is_at_rest(self):
         """True if the last sub-step changed no thickness and left every velocity 0.
 
-        False before the first step: a release starts at rest but is not a
-        deposit. Pore-pressure diffusion in a static deposit is not motion.
+        With the Coulomb closure also when the cells it left moving could all
+        be held by a static state (their friction and their held neighbours'
+        earth pressure, within (24)); it then stopped them
+        (``docs/decisions/rest-by-static-admissibility.md``). False before the
+        first step: a release starts at rest but is not a deposit.
+        Pore-pressure diffusion in a static deposit is not motion.
         """
         return self._stepper.is_at_rest
 

@@ -93,6 +93,9 @@ class SSPRK2Stepper:
             if internal_stress
             else None
         )
+        # The last stage's friction capacity and trial speed in each cell (the
+        # rest test of the internal stresses).
+        self.friction_record = np.zeros((2, *shape)) if internal_stress else None
         # The undrained pore pressure (or ratio), and the drainage age and
         # deficit p_ref - p_bed when pore pressure drains (only then).
         self.scalars = np.zeros((3 if parameters.diffusivity > 0.0 else 1, *shape))
@@ -236,6 +239,7 @@ class SSPRK2Stepper:
         rate, moving = backend.basal_update(
             a1 * dt, state_in, state_out, self.kinds, self.geometry,
             self.stage_coefficients, self.materials, p, region,
+            self.friction_record if last and self.internal_stress else None,
         )  # fmt: skip
         self.copy_to_ghosts(*state_out)
         return rate, moved + moving, clipped, outflow
@@ -273,6 +277,8 @@ class SSPRK2Stepper:
         _, moved, clipped2, out2 = self.stage(
             0.5, 0.5, dt, state1, state0, region, last=True
         )
+        if moved and self.internal_stress and self.creep_is_held(dt, region):
+            moved = 0
         if drag:
             self.backend.basal_drag(
                 state0, *self.start_velocity, self.geometry, self.kinds,
@@ -285,6 +291,23 @@ class SSPRK2Stepper:
         self.pore_pressure_clips += int(clipped1 + clipped2)
         self.find_wet_box(region)
         return dt, moved
+
+    def creep_is_held(self, dt, region):
+        """Whether the cells left moving by the last stage (of ``dt / 2``)
+        could all be stopped by their held neighbours; if so, they are
+        stopped (``docs/decisions/rest-by-static-admissibility.md``)."""
+        state = self.state
+        if not self.backend.creep_is_held(
+            state, self.kinds, self.stage_coefficients, self.materials,
+            self.geometry, self.stress_memory, self.friction_record, 0.5 * dt,
+            self.parameters, region,
+        ):  # fmt: skip
+            return False
+        r0, r1, c0, c1 = region
+        for velocity in (state.x_velocity, state.y_velocity):
+            velocity[r0:r1, c0:c1] = 0.0
+        self.copy_to_ghosts(state.x_velocity, state.y_velocity)
+        return True
 
     def record_maxima(self, region):
         """Raise the running maxima with the state at the end of a step."""

@@ -6,18 +6,12 @@ through the HLL mass flux for ever (not at rest at 600 s); with the free face
 below a held cell's bed (``docs/decisions/free-face-below-the-bed.md``) it is
 at rest after 200.5 s, no outflow.
 
-Coulomb: two thick cells (2.52 m and 1.94 m, nodes 6662 and 6986) still creep
-after 150 s at 1e-3 to 1e-5 m/s, decaying by e every 60-170 s (node 6662 alone
-at 4.2e-7 m/s at 1200 s). In each stage the explicit update leaves them nearly at rest
-(1.8e-4 m/s), the earth-pressure projection then gives them 0.4-0.8 m/s,
-shared through locked faces from their held neighbours' trial velocities
-(which have not yet met friction), and basal friction takes all but 1e-3 of
-it: the splitting of internal stresses before friction, not a face rule.
-Letting held cells enter the projection at rest (trial set aside and added
-back) stops msh2021 at 883 s but makes the L0/64 column collapse
-(test_earth_pressure_and_shear) creep until 11 s; alternating block sweeps of
-the two projections did not converge. A strict xfail until the joint
-projection is decided.
+Coulomb: two thick cells (2.52 m and 1.94 m, nodes 6662 and 6986) crept for
+ever (4.2e-7 m/s at 1200 s): the earth-pressure projection runs before basal
+friction and shared their held neighbours' trial velocities with them through
+locked faces. With the rest test of the Coulomb closure (a static state that
+holds them exists, ``docs/decisions/rest-by-static-admissibility.md``) it is
+at rest after 171.0 s, no outflow.
 """
 
 import numpy as np
@@ -29,20 +23,7 @@ from landlab_coulomb import CoulombMixtureFlow
 pytestmark = pytest.mark.slow
 
 
-@pytest.mark.parametrize(
-    "closure",
-    [
-        "hydrostatic",
-        pytest.param(
-            "coulomb",
-            marks=pytest.mark.xfail(
-                strict=True,
-                reason="two thick cells creep under the earth-pressure "
-                "projection before friction (module docstring)",
-            ),
-        ),
-    ],
-)
+@pytest.mark.parametrize("closure", ["hydrostatic", "coulomb"])
 def test_msh2021_comes_to_rest(closure):
     scene = msh2021_or_skip()
     grid = scene[0] if isinstance(scene, tuple) else scene

@@ -347,3 +347,37 @@ def test_slow_coulomb_layer_comes_to_rest():
     flow = CoulombMixtureFlow(grid, bed_friction_angle=5.0, earth_pressure="coulomb")
     assert flow.run_until_rest(6.0) < 6.0
     assert flow.is_at_rest
+
+
+def test_weak_cell_in_a_held_slab_stops():
+    """A 0.5 m slab on a 30 deg plane (2 m cells, looped across, dry beyond
+    its ends), phi_bed 34 deg except one column of 29 deg, phi_int 35 deg,
+    Coulomb: the weak column cannot hold itself, its held neighbours can hold
+    it (a static state exists), so the slab is at rest after its first step,
+    in which its neighbours' thickness changed by 0.39 mm. Before the rest
+    test of the Coulomb closure the weak column still moved at 0.009 m/s
+    after 20 s and 2e-4 m/s after 80 s, and had thinned its upslope
+    neighbour by 9 cm (docs/decisions/rest-by-static-admissibility.md)."""
+    grid = RasterModelGrid((3, 14), xy_spacing=2.0)
+    grid.set_looped_boundaries(True, False)
+    column = np.round(grid.x_of_node / 2.0).astype(int)
+    grid.add_field(
+        "topographic__elevation",
+        -math.tan(math.radians(30.0)) * grid.x_of_node,
+        at="node",
+    )
+    thickness = grid.add_zeros("mass_flow__thickness", at="node")
+    thickness[(column >= 3) & (column <= 10)] = 0.5
+    before = thickness.copy()
+    phi = np.where(column == 7, 29.0, 34.0)
+    flow = CoulombMixtureFlow(
+        grid,
+        bed_friction_angle=phi,
+        internal_friction_angle=35.0,
+        earth_pressure="coulomb",
+    )
+    assert flow.run_until_rest(20.0) < 1.0
+    assert flow.is_at_rest and flow.substep_count == 1
+    assert np.abs(thickness - before).max() < 1e-3
+    for name in ("mass_flow__x_velocity", "mass_flow__y_velocity"):
+        assert (grid.at_node[name] == 0.0).all()

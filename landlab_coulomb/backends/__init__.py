@@ -14,8 +14,10 @@ of :mod:`landlab_coulomb.state` and a region ``(r0, r1, c0, c1)``:
 - ``explicit_update(...) -> (moved, clipped, outflow)``;
 - ``internal_stresses(dt, state_in, state_out, coefficients, kinds, materials,
   geometry, memories, parameters, region) -> unsettled``;
-- ``basal_update(...) -> (rate, moving)``;
+- ``basal_update(..., record=None) -> (rate, moving)``;
 - ``basal_drag(...)``;
+- ``creep_is_held(state, kinds, coefficients, materials, geometry, memories,
+  record, dt, parameters, region) -> bool``;
 - ``record_maxima(state, bed, kinds, dx, dy, region, maxima)``;
 - ``copy_to_ghosts(array, ghost, twin)`` and ``wet_bounding_box(thickness,
   kinds, row_lo, row_hi, col_lo, col_hi)``.

@@ -8,6 +8,7 @@ from ..fv.stage import basal_update, explicit_update, prepare_stage
 from ..physics.basal_drag import basal_drag_step
 from ..physics.internal_stress import internal_stress_pass
 from ..physics.kinematics import record_maxima
+from ..physics.rest import creep_is_held
 from ..physics.transverse_shear import frame_extension_field
 from ..raster.bed_geometry import bed_geometry
 from ..raster.neighbours import copy_to_ghosts
@@ -24,6 +25,7 @@ class NumbaCPU:
     explicit_update = staticmethod(explicit_update)
     basal_update = staticmethod(basal_update)
     basal_drag = staticmethod(basal_drag_step)
+    creep_is_held = staticmethod(creep_is_held)
     record_maxima = staticmethod(record_maxima)
     copy_to_ghosts = staticmethod(copy_to_ghosts)
     wet_bounding_box = staticmethod(wet_bounding_box)

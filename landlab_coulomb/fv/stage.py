@@ -17,10 +17,12 @@ positivity limiter and the internal stresses between them (the map is in
    the result.
 """
 
+import math
+
 import numpy as np
 from numba import njit, prange
 
-from ..physics.basal_rheology import resist_basal_motion
+from ..physics.basal_rheology import basal_resistance
 from ..physics.coulomb_friction import effective_friction_coefficient
 from ..physics.earth_pressure import wave_speed_coefficient
 from ..physics.gravity import (
@@ -264,10 +266,14 @@ def explicit_update(
 @njit(cache=True, parallel=True, error_model="numpy")
 def basal_update(
     dt_project, state_in, state_out, kinds, geometry, stage_coefficients,
-    materials, parameters, region,
+    materials, parameters, region, record=None,
 ):  # fmt: skip
     """Basal resistance on the trial velocity of ``state_out`` over
     ``dt_project``.
+
+    ``record`` (optional, shape ``(2, nrows, ncols)``): set, in each core
+    cell of the region, to the largest speed the bed could take from it over
+    ``dt_project`` (m/s; 0 where dry) and to its trial speed.
 
     Returns ``(rate, moving)``: the largest CFL rate of the result (1/s), with
     the wave speed of :func:`prepare_stage`, and the number of cells left
@@ -285,13 +291,17 @@ def basal_update(
                 continue
             h = state_out.thickness[r, c]
             g0 = stage_coefficients.normal_gravity[r, c]
-            u, v = resist_basal_motion(
-                parameters, geometry, r, c, h, out_u[r, c], out_v[r, c],
+            u_trial, v_trial = out_u[r, c], out_v[r, c]
+            u, v, impulse = basal_resistance(
+                parameters, geometry, r, c, h, u_trial, v_trial,
                 state_in.x_velocity[r, c], state_in.y_velocity[r, c],
                 stage_coefficients.friction_coefficient[r, c],
                 bed_normal_gravity(parameters.gravity, geometry.cos_theta[r, c]),
                 dt_project,
             )  # fmt: skip
+            if record is not None:
+                record[0, r, c] = impulse
+                record[1, r, c] = math.hypot(u_trial, v_trial)
             out_u[r, c] = u
             out_v[r, c] = v
             if h > 0.0:
