@@ -349,6 +349,11 @@ class SSPRK2Stepper:
             elapsed += dt
             self.time += dt
             self.is_at_rest = moved == 0
-            if stop_at_rest and self.is_at_rest:
+            if self.is_at_rest:
+                if not stop_at_rest:
+                    # The rest of the call costs nothing either.
+                    self.drain_at_rest(touched, duration - elapsed)
+                    self.time += duration - elapsed
+                    elapsed = duration
                 break
         return elapsed, touched
