@@ -11,7 +11,7 @@ ever (4.2e-7 m/s at 1200 s): the earth-pressure projection runs before basal
 friction and shared their held neighbours' trial velocities with them through
 locked faces. With the rest test of the Coulomb closure (a static state that
 holds them exists, ``docs/decisions/rest-by-static-admissibility.md``) it is
-at rest after 171.0 s, no outflow.
+at rest after 179.5 s, no outflow.
 """
 
 import numpy as np
@@ -38,3 +38,40 @@ def test_msh2021_comes_to_rest(closure):
     assert (grid.at_node["mass_flow__x_velocity"] == 0.0).all()
     assert (grid.at_node["mass_flow__y_velocity"] == 0.0).all()
     assert abs(flow.volume + flow.outflow_volume - volume) <= 1e-9 * volume
+
+
+def _run_to_rest(dry_thickness):
+    """msh2021, every default but ``dry_thickness``: ``(flow, footprint,
+    speed / bound)``, the footprint the cells left thicker than 0.1 m and the
+    bound sqrt(2 g (eta_max - b)) + 2 sqrt(g H_max) of the reliability issue,
+    from the highest initial free surface eta_max and the largest initial
+    thickness."""
+    scene = msh2021_or_skip()
+    grid = scene[0] if isinstance(scene, tuple) else scene
+    bed = grid.at_node["topographic__elevation"].copy()
+    thickness = grid.at_node["mass_flow__thickness"]
+    highest = (bed + thickness)[thickness > 0.0].max()
+    g = 9.80665
+    bound = np.sqrt(2.0 * g * np.maximum(highest - bed, 0.0)) + 2.0 * np.sqrt(
+        g * thickness.max()
+    )
+    flow = CoulombMixtureFlow(grid, dry_thickness=dry_thickness)
+    flow.run_until_rest(400.0)
+    ratio = grid.at_node["mass_flow__max_speed"] / bound
+    return flow, thickness > 0.1, ratio
+
+
+def test_msh2021_answer_does_not_depend_on_dry_thickness():
+    """The real-terrain issue, item 3, with the default (Coulomb) closure:
+    for dry_thickness 1e-6, 1e-5, 1e-4 and 1e-3 m msh2021 comes to rest, no
+    node's running maximum speed exceeds the speed bound, and the deposit's
+    footprint (cells thicker than 0.1 m) is the same to a few cells.
+    Measured: at rest at 179.5, 184.5, 184.5 and 186.8 s; the same 47 cells
+    each time; the largest speed 4.1-4.6 m/s, at most 8.5 % of the bound."""
+    flow, reference, ratio = _run_to_rest(1e-6)
+    assert flow.is_at_rest and ratio.max() <= 1.0
+    for dry_thickness in (1e-5, 1e-4, 1e-3):
+        flow, footprint, ratio = _run_to_rest(dry_thickness)
+        assert flow.is_at_rest, dry_thickness
+        assert ratio.max() <= 1.0, dry_thickness
+        assert np.count_nonzero(footprint != reference) <= 3, dry_thickness
