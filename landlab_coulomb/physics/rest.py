@@ -96,20 +96,22 @@ def _lean_on_neighbours(
     capacity = record[0, r, c]
     lengthen = (speed + capacity) / speed
     trial = (u * lengthen, v * lengthen)
-    support_u, push_u, cross_u = 0.0, 0.0, 0.0
-    support_v, push_v, cross_v = 0.0, 0.0, 0.0
-    if u != 0.0:
-        support_u, push_u, cross_u = face_support(
-            0, 1 if u > 0.0 else -1, r, c, state.thickness, velocities, kinds,
-            coefficients, materials, geometry, memories[0].normal_force, record,
-            dt, parameters.dx, parameters.dry_thickness,
-        )  # fmt: skip
-    if v != 0.0:
-        support_v, push_v, cross_v = face_support(
-            1, 1 if v > 0.0 else -1, r, c, state.thickness, velocities, kinds,
-            coefficients, materials, geometry, memories[1].normal_force, record,
-            dt, parameters.dy, parameters.dry_thickness,
-        )  # fmt: skip
+    # Per axis: the supported speed, the push on the neighbour, the cross term.
+    found = np.zeros((2, 3))
+    for direction in range(2):
+        component = trial[direction]
+        if component != 0.0:
+            support = face_support(
+                direction, 1 if component > 0.0 else -1, r, c, state.thickness,
+                velocities, kinds, coefficients, materials, geometry,
+                memories[direction].normal_force, record, dt,
+                parameters.dx if direction == 0 else parameters.dy,
+                parameters.dry_thickness,
+            )  # fmt: skip
+            for k in range(3):
+                found[direction, k] = support[k]
+    support_u, push_u, cross_u = found[0, 0], found[0, 1], found[0, 2]
+    support_v, push_v, cross_v = found[1, 0], found[1, 1], found[1, 2]
     # Each component's reduction at most its supported speed, the metric's
     # cross term counted against the other component.
     d_u = min(abs(trial[0]), support_u)
