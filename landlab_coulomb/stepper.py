@@ -12,7 +12,8 @@ One sub-step (``docs/numerics.md``):
    CFL condition and the explicit viscous limit;
 2. stage 1 (``a0 = 0, a1 = 1``); if it broke CFL 1, redo it with a smaller step
    (``docs/decisions/cfl-redo.md``);
-3. stage 2 (``a0 = a1 = 1/2``);
+3. stage 2 (``a0 = a1 = 1/2``); with the Coulomb closure, the rest test of
+   the cells it left moving (``docs/decisions/rest-by-static-admissibility.md``);
 4. basal viscous drag over the whole step;
 5. the new wet box.
 """
