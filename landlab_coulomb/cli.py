@@ -341,75 +341,82 @@ def format_summary(summary):
 
 
 def compare_with_observed(grid, initial_thickness, threshold=0.1):
-    """Cells changed by the model against cells changed in the observed DoD.
+    """The model's change map and ``MassWastingRunout``'s, each scored against
+    the observed DoD by one rule.
 
     The modelled elevation change is ``final - initial`` thickness (the bed does
-    not change), the model's DEM of Difference. A cell is modelled as changed
-    where that exceeds ``threshold`` in magnitude (deposit, or a source cell
-    that emptied); observed as changed where ``observed__elevation_change`` is
-    not 0.
+    not change). ``MassWastingRunout`` runs with its tutorial parameters on the
+    same pre-event surface and release
+    (:func:`~landlab_coulomb.scoring.run_mass_wasting_runout`). Both maps and
+    ``observed__elevation_change`` are classified with the same ``threshold``
+    over the core nodes, and runouts are measured from the release's crown
+    (:func:`~landlab_coulomb.scoring.score_change_maps`).
 
     Parameters
     ----------
     grid : RasterModelGrid
-        Grid with ``mass_flow__thickness`` and ``observed__elevation_change``.
+        Grid after the run, before ``deposit()``, with ``mass_flow__thickness``,
+        ``topographic__elevation`` and ``observed__elevation_change``.
     initial_thickness : array of float
-        Thickness before the run (m).
+        Thickness before the run (m): the release.
     threshold : float, optional
-        Smallest modelled change (m) that counts.
+        Smallest |change| (m) that counts, in every map.
 
     Returns
     -------
     dict
-        ``modelled_changed``, ``modelled_deposit`` (cells with final thickness
-        above ``threshold``), ``observed_changed``, ``both``, ``modelled_only``
-        and ``observed_only`` (cell counts).
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> from landlab import RasterModelGrid
-    >>> grid = RasterModelGrid((3, 6))
-    >>> h = grid.add_zeros("mass_flow__thickness", at="node")
-    >>> observed = grid.add_zeros("observed__elevation_change", at="node")
-    >>> before = np.zeros(18); before[7] = 2.0
-    >>> h[[9, 10]] = 1.0
-    >>> observed[[7, 8, 9]] = [-2.0, 0.5, 1.0]
-    >>> counts = compare_with_observed(grid, before)
-    >>> counts["modelled_changed"], counts["observed_changed"], counts["both"]
-    (3, 3, 2)
-    >>> counts["modelled_only"], counts["observed_only"], counts["modelled_deposit"]
-    (1, 1, 2)
+        ``{"CoulombMixtureFlow": score, "MassWastingRunout": score}``, each a
+        :class:`~landlab_coulomb.scoring.ChangeMapScore`.
     """
-    final = grid.at_node["mass_flow__thickness"]
-    change = final - np.asarray(initial_thickness)
-    modelled = np.abs(change) > threshold
-    observed = grid.at_node["observed__elevation_change"] != 0.0
+    from .scoring import run_mass_wasting_runout, score_change_maps
+
+    release = np.asarray(initial_thickness, dtype=float)
+    surface = grid.at_node["topographic__elevation"] + release
+    observed = grid.at_node["observed__elevation_change"]
+    changes = {
+        "CoulombMixtureFlow": grid.at_node["mass_flow__thickness"] - release,
+        "MassWastingRunout": run_mass_wasting_runout(grid, release, surface)[0],
+    }
     return {
-        "modelled_changed": int(modelled.sum()),
-        "modelled_deposit": int((final > threshold).sum()),
-        "observed_changed": int(observed.sum()),
-        "both": int((modelled & observed).sum()),
-        "modelled_only": int((modelled & ~observed).sum()),
-        "observed_only": int((observed & ~modelled).sum()),
+        name: score_change_maps(
+            change,
+            observed,
+            grid,
+            threshold=threshold,
+            source=release > 0.0,
+            elevation=surface,
+        )  # fmt: skip
+        for name, change in changes.items()
     }
 
 
-def format_comparison(comparison, threshold=0.1):
-    """The comparison of :func:`compare_with_observed` as printable lines."""
-    c = comparison
-    return "\n".join(
-        [
-            f"changed cells       : {c['modelled_changed']} modelled "
-            f"(|change| > {threshold:g} m), {c['observed_changed']} observed",
-            f"overlap             : {c['both']} in both, {c['modelled_only']} "
-            f"modelled only, {c['observed_only']} observed only",
-            f"deposit cells       : {c['modelled_deposit']} with thickness "
-            f"> {threshold:g} m",
-            "reference (MWR)     : 308 modelled, 224 observed, 188 in both, "
-            "120 modelled only, 36 observed only",
-        ]
-    )
+def format_comparison(comparison):
+    """The scores of :func:`compare_with_observed` as printable lines.
+
+    Examples
+    --------
+    >>> from landlab_coulomb.scoring import SCORE_FIELDS, ChangeMapScore
+    >>> values = dict.fromkeys(SCORE_FIELDS, 0.0)
+    >>> values.update(threshold=0.1, hits=126, false_alarms=41, misses=98)
+    >>> values.update(threat_score=0.475, heidke_skill_score=0.61)
+    >>> print(format_comparison({"CoulombMixtureFlow": ChangeMapScore(**values)}))
+    scored at |change| > 0.1 m in each map and the DoD (core nodes):
+                          hits  false alarms  misses  threat  Heidke  runout (m)
+      CoulombMixtureFlow   126            41      98   0.475   0.610           0
+    """
+    threshold = next(iter(comparison.values())).threshold
+    lines = [
+        f"scored at |change| > {threshold:g} m in each map and the DoD (core nodes):",
+        f"  {'':<18} {'hits':>5} {'false alarms':>13} {'misses':>7} "
+        f"{'threat':>7} {'Heidke':>7} {'runout (m)':>11}",
+    ]
+    for name, score in comparison.items():
+        lines.append(
+            f"  {name:<18} {score.hits:>5} {score.false_alarms:>13} "
+            f"{score.misses:>7} {score.threat_score:>7.3f} "
+            f"{score.heidke_skill_score:>7.3f} {score.modelled_runout:>11.0f}"
+        )
+    return "\n".join(lines)
 
 
 def plot_deposit(
@@ -608,8 +615,9 @@ def _run_msh2021(args):
     scene = f"Mount St. Helens 2021, {rows} x {cols} nodes of 10 m"
     summary, h0, flow = _run_scene(args, grid, MSH2021_DEFAULTS, scene)
     comparison = compare_with_observed(grid, h0, threshold=args.threshold)
-    summary.update(comparison)
-    print(format_comparison(comparison, threshold=args.threshold))
+    for name, score in comparison.items():
+        summary[name] = score
+    print(format_comparison(comparison))
     observed = grid.at_node["observed__elevation_change"] != 0.0
     outlines = [
         (h0 > 0.0, "tab:orange", "source cells"),

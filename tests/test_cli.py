@@ -309,8 +309,18 @@ def test_msh2021_command_compares_with_observed(tmp_path, capsys):
     )
     assert status == 0
     stdout = capsys.readouterr().out
-    for label in (*SUMMARY_LABELS, "changed cells", "overlap", "reference (MWR)"):
+    for label in (*SUMMARY_LABELS, "threat", "CoulombMixtureFlow", "MassWastingRunout"):
         assert label in stdout
-    assert "224 observed" in stdout
+    # One rule for both models, the package's scorer: core nodes, 0.1 m in
+    # every map, so each row's hits and misses add up to the DoD's 213 cells
+    # over 0.1 m (docs/coupling.md), not to its 224 non-zero ones.
+    rows = {
+        line.split()[0]: [int(value) for value in line.split()[1:4]]
+        for line in stdout.splitlines()
+        if line.strip().startswith(("CoulombMixtureFlow", "MassWastingRunout"))
+    }
+    assert set(rows) == {"CoulombMixtureFlow", "MassWastingRunout"}
+    for hits, _, misses in rows.values():
+        assert hits + misses == 213
     with xr.open_dataset(tmp_path / "final_fields.nc") as ds:
         assert "at_node:observed__elevation_change" in ds.variables
