@@ -173,7 +173,10 @@ def test_missing_input_field_raises_field_error(missing):
 def test_citation_registered():
     CoulombMixtureFlow(_grid(), earth_pressure="hydrostatic")
     assert "CoulombMixtureFlow" in registry.registered
-    citations = registry.format_citations()
+    # Our own entry: Landlab's format_citations() raises once a component
+    # with an empty citation (one that the msh2021 command's MassWastingRunout
+    # run registers) is in the registry.
+    citations = registry.format_citation(CoulombMixtureFlow)
     assert "iverson2001flow" in citations
     assert "Coulomb mixture theory" in citations
 
