@@ -385,7 +385,7 @@ def compare_with_observed(grid, initial_thickness, threshold=0.1):
             threshold=threshold,
             source=release > 0.0,
             elevation=surface,
-        )  # fmt: skip
+        )
         for name, change in changes.items()
     }
 
