@@ -53,6 +53,7 @@ __all__ = [
     "savage_hutter_cap_validity",
     "theta_parameter",
     "translational_velocity",
+    "voellmy_slab_velocity",
 ]
 
 G = 9.80665
@@ -372,6 +373,62 @@ fluid_viscosity, fluid_volume_fraction, mixture_density, g
     safe = np.where(viscous, rate, 1.0)
     t_star = np.where(viscous, np.log1p(v0 * safe / decel) / safe, inviscid)
     return _out(np.where(stops, t_star, np.inf))
+
+
+def voellmy_slab_velocity(
+    t,
+    thickness,
+    slope_angle,
+    bed_friction_angle,
+    turbulence_coefficient,
+    pore_pressure_ratio=0.0,
+    g=G,
+):
+    """Slope-parallel speed of a uniform slab released from rest under Coulomb
+    friction plus Voellmy's turbulent resistance ``rho g v^2 / xi``.
+
+    Not a solution of the paper: (44) with the drag ``v / tau`` replaced by the
+    turbulent term, ``dv/dt = g_z Theta - g v^2 / (xi H)``, whose solution from
+    rest is ``v(t) = v_inf tanh(t / T)`` with ``v_inf = sqrt(xi H g_z Theta)``
+    and ``T = v_inf / (g_z Theta)``. A slab with ``Theta <= 0`` stays at rest.
+
+    Parameters
+    ----------
+    t : float or array_like
+        Time since release, s, >= 0.
+    thickness : float or array_like
+        H, bed-normal slab thickness, m, > 0.
+    slope_angle, bed_friction_angle, pore_pressure_ratio, g
+        As in :func:`translational_velocity`.
+    turbulence_coefficient : float or array_like
+        xi, m/s2, > 0.
+
+    Returns
+    -------
+    numpy scalar or ndarray
+        Downslope speed, m/s, >= 0.
+
+    Examples
+    --------
+    On 35 deg with phi_bed = 20 deg, H = 1 m and xi = 500 m/s2 the terminal
+    speed is ``sqrt(500 * 9.80665 cos35 (tan35 - tan20)) = 11.735`` m/s:
+
+    >>> round(float(voellmy_slab_velocity(1e3, 1.0, 35.0, 20.0, 500.0)), 3)
+    11.735
+    >>> float(voellmy_slab_velocity(5.0, 1.0, 20.0, 30.0, 500.0))
+    0.0
+    """
+    t = _check("t", t, 0.0, np.inf)
+    h = _check("thickness", thickness, 0.0, np.inf, lo_open=True)
+    xi = _check(
+        "turbulence_coefficient", turbulence_coefficient, 0.0, np.inf, lo_open=True
+    )
+    g = _check("g", g, 0.0, np.inf, lo_open=True)
+    big_theta = theta_parameter(slope_angle, bed_friction_angle, pore_pressure_ratio)
+    g_z = g * np.cos(np.radians(np.asarray(slope_angle, dtype=float)))
+    drive = g_z * np.maximum(big_theta, 0.0)
+    resistance = g / (xi * h)  # the turbulent deceleration is this times v^2
+    return _out(np.sqrt(drive / resistance) * np.tanh(t * np.sqrt(drive * resistance)))
 
 
 # ---------------------------------------------------------------------------

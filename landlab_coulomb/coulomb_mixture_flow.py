@@ -24,7 +24,7 @@ from .parameters import (
     unit_interval,
 )
 from .physics.basal_drag import drag_coefficient
-from .physics.basal_rheology import COULOMB
+from .physics.basal_rheology import RHEOLOGIES
 from .physics.gravity import static_normal_stress
 from .physics.lateral_viscosity import kinematic_viscosity
 from .physics.pore_pressure import drained_fraction
@@ -147,6 +147,20 @@ class CoulombMixtureFlow(Component):
         ``"ratio"`` keeps a uniform ``kappa`` uniform instead.
     curvature : bool, optional
         Include the centripetal normal stress of (31b) in basal friction.
+    basal_rheology : {"coulomb", "voellmy"}, optional
+        Basal resistance. ``"coulomb"``: the effective-stress Coulomb friction
+        of (31a)/(31b), the paper's. ``"voellmy"``: that friction plus the
+        turbulent resistance ``rho g |V|^2 / xi`` along the bed of Voellmy
+        (1955) and Salm (1993), the form AvaFrame, r.avaflow and RAMMS use
+        (D-Claw uses a Manning resistance instead). It is not a term of (39).
+        It vanishes at rest, so where material stops and what holds it are
+        the Coulomb friction's; moving, it bounds the speed: a uniform layer
+        of bed-normal thickness ``h`` on a plane tends to ``sqrt(xi h cos(theta)
+        (tan(theta) - (1 - lambda) tan(phi_bed)))``. Applied implicitly with the
+        Coulomb friction (``docs/decisions/voellmy-turbulent-resistance.md``).
+    turbulence_coefficient : float, optional
+        Voellmy's ``xi`` (m/s2, > 0) of ``basal_rheology="voellmy"``, unused
+        otherwise; a smaller ``xi`` resists more.
     lateral_viscous_stress : bool, optional
         Include the lateral viscous terms ``v_f mu h lap(v)`` of (39), written
         along the bed; closed boundaries are no-slip walls for them. They are
@@ -215,6 +229,12 @@ class CoulombMixtureFlow(Component):
     Mangeney, A., Heinrich, P., & Roche, R. (2000). Analytical solution for testing
     debris avalanche numerical models. Pure and Applied Geophysics, 157,
     1081-1096.
+
+    Salm, B. (1993). Flow, flow transition and runout distances of flowing
+    avalanches. Annals of Glaciology, 18, 221-226.
+
+    Voellmy, A. (1955). Ueber die Zerstoerungskraft von Lawinen. Schweizerische
+    Bauzeitung, 73, 159-165, 212-217, 246-249, 280-285.
     """
 
     _name = "CoulombMixtureFlow"
@@ -317,6 +337,8 @@ class CoulombMixtureFlow(Component):
         pore_pressure_diffusion="series",
         pore_pressure_transport="pressure",
         curvature=True,
+        basal_rheology="coulomb",
+        turbulence_coefficient=500.0,
         lateral_viscous_stress=True,
         order=2,
         cfl=0.45,
@@ -376,6 +398,11 @@ class CoulombMixtureFlow(Component):
             raise ValueError(f"order: must be one of (1, 2), not {order!r}")
         check_choice(order, "order", (1, 2))
         curvature = checked_flag(curvature, "curvature")
+        check_choice(basal_rheology, "basal_rheology", tuple(RHEOLOGIES))
+        turbulence_coefficient = checked_number(
+            turbulence_coefficient, "turbulence_coefficient", "(0, inf) m/s2",
+            lambda x: x > 0,
+        )  # fmt: skip
         lateral_viscous_stress = checked_flag(
             lateral_viscous_stress, "lateral_viscous_stress"
         )
@@ -401,8 +428,9 @@ class CoulombMixtureFlow(Component):
                 else 0.0
             ),
             denominator_floor=DENOMINATOR_FLOOR,
-            rheology=COULOMB,
+            rheology=RHEOLOGIES[basal_rheology],
             rough_walls=closed_boundaries == "rough",
+            inverse_turbulence_coefficient=1.0 / turbulence_coefficient,
         )
         self._stepper = SSPRK2Stepper(
             self._kinds,

@@ -21,12 +21,15 @@ from .analytic import earth_pressure_coefficients
 #: ``denominator_floor`` of ``g_0``; ``rheology``, a
 #: :mod:`~landlab_coulomb.physics.basal_rheology` constant; ``rough_walls``:
 #: closed nodes carry the transverse shear (30) (default False: free-slip,
-#: ``docs/decisions/free-slip-closed-walls.md``).
+#: ``docs/decisions/free-slip-closed-walls.md``);
+#: ``inverse_turbulence_coefficient``: ``1 / xi`` (s2/m) of the Voellmy
+#: rheology, read by it alone (default 0: no turbulent resistance).
 Parameters = namedtuple(
     "Parameters",
     "order curvature pressure_mode first_term density gravity dry_thickness dx dy "
-    "diffusivity drag_coefficient viscosity denominator_floor rheology rough_walls",
-    defaults=(False,),
+    "diffusivity drag_coefficient viscosity denominator_floor rheology rough_walls "
+    "inverse_turbulence_coefficient",
+    defaults=(False, 0.0),
 )
 
 #: Node arrays of the material: ``tan(phi_bed)``, ``k_act`` and ``k_pass`` of

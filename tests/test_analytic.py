@@ -130,6 +130,36 @@ def test_translational_velocity_inviscid_limit():
     assert np.allclose(v1, v0, rtol=1e-8)
 
 
+@pytest.mark.parametrize("lam", [0.0, 0.4])
+def test_voellmy_slab_velocity_solves_ode(lam):
+    # dv/dt = g_z Theta - g v^2 / (xi H), from rest; tends to v_inf, where the
+    # two balance.
+    xi = 200.0
+    kw = dict(SLAB, turbulence_coefficient=xi, pore_pressure_ratio=lam)
+    t = np.linspace(0.5, 30.0, 400)
+    dt = 1e-4
+    v = an.voellmy_slab_velocity(t, **kw)
+    dvdt = (
+        an.voellmy_slab_velocity(t + dt, **kw) - an.voellmy_slab_velocity(t - dt, **kw)
+    ) / (2 * dt)
+    g_z = G * math.cos(rad(32.0))
+    big_theta = math.tan(rad(32)) - (1 - lam) * math.tan(rad(30))
+    resistance = G / (xi * SLAB["thickness"])
+    assert np.allclose(dvdt, g_z * big_theta - resistance * v**2, rtol=0, atol=1e-6)
+    assert an.voellmy_slab_velocity(0.0, **kw) == 0.0
+    assert an.voellmy_slab_velocity(1e4, **kw) == pytest.approx(
+        math.sqrt(g_z * big_theta / resistance), rel=1e-12
+    )
+
+
+def test_voellmy_slab_velocity_at_rest_and_validation():
+    # Theta <= 0: no motion from rest; xi must be positive.
+    assert an.voellmy_slab_velocity(3.0, 1.0, 20.0, 30.0, 100.0) == 0.0
+    assert an.voellmy_slab_velocity(3.0, 1.0, 30.0, 30.0, 100.0) == 0.0
+    with pytest.raises(ValueError, match="turbulence_coefficient"):
+        an.voellmy_slab_velocity(1.0, 1.0, 35.0, 20.0, 0.0)
+
+
 @pytest.mark.parametrize("mu", [0.0, 20.0])
 @pytest.mark.parametrize("lam", [0.0, 0.3])
 def test_arrest_time_and_zero_after(mu, lam):

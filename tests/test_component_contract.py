@@ -210,6 +210,12 @@ BAD_PARAMETERS = [
     ("pore_pressure_transport", "teleport"),
     ("g", 0.0),
     ("dry_thickness", -1e-6),
+    ("basal_rheology", "manning"),
+    ("turbulence_coefficient", 0.0),
+    ("turbulence_coefficient", -500.0),
+    ("turbulence_coefficient", float("inf")),
+    ("turbulence_coefficient", float("nan")),
+    ("turbulence_coefficient", "500"),
 ]
 
 
@@ -317,9 +323,10 @@ def test_non_raster_grid_raises():
          "pore_pressure_ratio": 0.5},
         {"earth_pressure": "coulomb", "fluid_viscosity": 0.1},
         {"earth_pressure": "hydrostatic", "fluid_viscosity": 0.1},
+        {"earth_pressure": "coulomb", "basal_rheology": "voellmy"},
     ],
     ids=["coulomb", "explicit-switch", "diffusivity", "viscosity",
-         "hydrostatic-viscosity"],
+         "hydrostatic-viscosity", "voellmy"],
 )  # fmt: skip
 def test_every_option_steps_and_conserves_volume(kwargs):
     grid = _wet_grid()
@@ -345,6 +352,30 @@ def test_default_earth_pressure_is_coulomb():
         results[key] = grid.at_node["mass_flow__thickness"].copy()
     np.testing.assert_array_equal(results["default"], results["coulomb"])
     assert np.abs(results["default"] - results["hydrostatic"]).max() > 1e-3
+
+
+def test_default_basal_rheology_is_coulomb():
+    """The default is the paper's Coulomb friction: after four steps of a
+    collapsing block, thickness and velocities are those of
+    basal_rheology="coulomb" bit for bit, whatever turbulence_coefficient is
+    (it is read by "voellmy" alone), and not those of "voellmy"."""
+    results = {}
+    for key, kwargs in (
+        ("default", {}),
+        ("coulomb", {"basal_rheology": "coulomb", "turbulence_coefficient": 1.0}),
+        ("voellmy", {"basal_rheology": "voellmy"}),
+    ):
+        grid = _wet_grid()
+        flow = CoulombMixtureFlow(grid, bed_friction_angle=10.0, **kwargs)
+        for _ in range(4):
+            flow.run_one_step(0.2)
+        results[key] = [grid.at_node[name].copy() for name in _FLOW_FIELDS]
+    for default, coulomb in zip(results["default"], results["coulomb"], strict=True):
+        assert np.array_equal(default, coulomb)
+    speed = np.hypot(results["default"][1], results["default"][2])
+    assert speed.max() > 1.0
+    voellmy_speed = np.hypot(results["voellmy"][1], results["voellmy"][2])
+    assert np.abs(voellmy_speed - speed).max() > 1e-3
 
 
 def test_viscosity_without_lateral_stress_is_accepted():

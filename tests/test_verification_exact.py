@@ -9,7 +9,8 @@ a failure rather than as a silently looser answer.
 1. Sliding slab, (46): finite uniform slabs on planes of 0, 20, 35 and 50 degrees
    at slope azimuths 0, 30 and 90 degrees, read in the interior before the edge
    waves arrive: inviscid acceleration, viscous approach, terminal velocity and
-   Coulomb arrest.
+   Coulomb arrest; with Voellmy's turbulent resistance (an option), the tanh
+   approach to its terminal speed and rest below yield.
 2. Mangeney et al. (2000) dam break on an inclined plane (``k = 1``) in slope
    coordinates, with self-convergence.
 3. Ritter's frictionless dam break, with its convergence order, and a lake at rest
@@ -63,11 +64,12 @@ def _tau(mu, h=SLAB_H):
     return RHO * h**2 / (3.0 * VF * mu)
 
 
-def _plane_slab(theta, azimuth, phi, v0=0.0, mu=0.0, h=SLAB_H):
+def _plane_slab(theta, azimuth, phi, v0=0.0, mu=0.0, h=SLAB_H, **options):
     """A square slab of bed-normal thickness h on b = -tan(theta) (x cos a + y sin a).
 
     With v0 > 0 the slab starts with slope-parallel speed v0 down the fall line:
-    horizontal velocity v0 cos(theta) (cos a, sin a).
+    horizontal velocity v0 cos(theta) (cos a, sin a). ``options`` go to the
+    component.
 
     Returns ``(grid, flow, centre, cos_theta, direction)``.
     """
@@ -99,7 +101,7 @@ def _plane_slab(theta, azimuth, phi, v0=0.0, mu=0.0, h=SLAB_H):
     }
     if mu > 0.0:
         kwargs.update(fluid_viscosity=mu, lateral_viscous_stress=False)
-    flow = CoulombMixtureFlow(grid, **kwargs)
+    flow = CoulombMixtureFlow(grid, **kwargs, **options)
     centre = (np.abs(x) <= 1.0) & (np.abs(y) <= 1.0)
     return grid, flow, centre, cos_t, direction
 
@@ -298,6 +300,78 @@ def test_slab_coulomb_arrest_time_46(theta, azimuth):
     assert t_stop is not None, "the slab never stopped"
     assert t_star - 1e-9 <= t_stop < t_star + chunk + 1e-9
     assert np.max(np.abs(h_stop * cos_t - SLAB_H)) < 1e-12
+
+
+# Voellmy's turbulent resistance (an option, not a term of (39)): the slab of
+# (46) with the drag replaced by g v^2 / (xi h). xi = 20 m/s2 is small for a
+# 1 m layer (v_inf = 2.35 m/s, T = 0.87 s on 35 deg with phi_bed = 20 deg),
+# so that the slab nears v_inf within 2 s, before the edge waves arrive.
+VOELLMY_XI = 20.0
+
+
+def _voellmy_error(theta, azimuth, phi, chunk, duration):
+    """Largest |along - exact| / v_inf at the slab centre over the chunk ends,
+    the largest cross-fall-line speed and |dh|, and the final along speed."""
+    grid, flow, centre, cos_t, direction = _plane_slab(
+        theta, azimuth, phi, basal_rheology="voellmy",
+        turbulence_coefficient=VOELLMY_XI,
+    )  # fmt: skip
+    v_inf = float(an.voellmy_slab_velocity(1e6, SLAB_H, theta, phi, VOELLMY_XI))
+    error = cross_max = dh_max = 0.0
+    chunks = round(duration / chunk)
+    for _ in range(chunks):
+        flow.run_one_step(chunk)
+        _, along, cross, h = _slab_state(grid, centre, cos_t, direction)
+        exact = float(
+            an.voellmy_slab_velocity(flow.time, SLAB_H, theta, phi, VOELLMY_XI)
+        )
+        error = max(error, np.max(np.abs(along - exact)) / v_inf)
+        cross_max = max(cross_max, np.max(np.abs(cross)) / v_inf)
+        dh_max = max(dh_max, np.max(np.abs(h - SLAB_H)))
+    assert flow.substep_count == chunks  # one sub-step of dt = chunk each
+    return error, cross_max, dh_max, float(np.mean(along)) / v_inf
+
+
+def test_slab_voellmy_approaches_its_terminal_speed():
+    """Coulomb + Voellmy slab from rest on 35 deg (azimuth 30 deg, off the
+    grid's axes), phi_bed = 20 deg, xi = 20 m/s2, 2 s.
+
+    Along the bed dv/dt = g cos(theta) Theta - g v^2 / (xi h), so v = v_inf
+    tanh(t / T), v_inf = sqrt(xi h g cos(theta) Theta) = 2.35 m/s, T = 0.87 s
+    (``analytic.voellmy_slab_velocity``). The turbulent term is implicit with
+    the Coulomb projection, a first-order step, so the error is the scheme's
+    and halves with dt. Measured, the largest |v - exact| / v_inf over the
+    chunk ends: 4.2e-3 with dt = 0.02 s and 2.1e-3 with dt = 0.01 s (ratio
+    1.99; a scalar model of the two stages gives the same to 1e-16); the
+    speed at 2 s is 0.98 v_inf; the cross-fall-line speed 9e-16 v_inf. Bounds:
+    1e-2 and a ratio in [1.8, 2.2]. A beta without the bed's cos(theta)
+    (the force per unit horizontal area taken as tau, not tau / cos(theta),
+    or |u|^2 for |V| |u|) raises v_inf by 10 % and the error to 8.9e-2.
+    """
+    theta, azimuth, phi = 35.0, 30.0, 20.0
+    coarse, cross, dh, final = _voellmy_error(theta, azimuth, phi, 0.02, 2.0)
+    fine, *_ = _voellmy_error(theta, azimuth, phi, 0.01, 2.0)
+    assert coarse < 1e-2, coarse
+    assert 1.8 <= coarse / fine <= 2.2, (coarse, fine)
+    assert 0.95 < final < 1.0
+    assert cross < 1e-9
+    assert dh < 1e-12
+
+
+def test_slab_below_yield_stays_at_rest_with_voellmy():
+    """A slab below its Coulomb yield (20 deg, phi_bed = 30 deg), released
+    with basal_rheology="voellmy", is at rest after its first step and stays
+    so: every velocity exactly 0 and every thickness bit-for-bit unchanged
+    after 1.5 s (the turbulent term holds nothing and moves nothing at rest)."""
+    grid, flow, *_ = _plane_slab(
+        20.0, 30.0, 30.0, basal_rheology="voellmy", turbulence_coefficient=VOELLMY_XI
+    )
+    before = grid.at_node["mass_flow__thickness"].copy()
+    flow.run_one_step(1.5)
+    assert flow.is_at_rest
+    assert np.array_equal(grid.at_node["mass_flow__thickness"], before)
+    for name in ("mass_flow__x_velocity", "mass_flow__y_velocity"):
+        assert np.all(grid.at_node[name] == 0.0)
 
 
 # ---------------------------------------------------------------------------
