@@ -10,21 +10,24 @@ folder.
 
 Defaults. Both scenes use ``bed_friction_angle=30`` with an initial
 pore-pressure ratio ``kappa`` carried by the flow as a ratio
-(``pore_pressure_transport="ratio"``) and no drainage, so the effective basal
-friction stays ``tan(phi_eff) = (1 - kappa) tan(phi_bed)``:
+(``pore_pressure_transport="ratio"``), so that the body keeps
+``tan(phi_eff) = (1 - kappa) tan(phi_bed)`` until it drains:
 
-* demo: ``kappa = 0.55``, ``phi_eff = 14.6`` degrees; the release comes to rest
-  on the fan.
-* msh2021: ``kappa = 0.65``, ``phi_eff = 11.4`` degrees, the best overlap with
-  the observed changed cells in a sweep of ``kappa`` from 0.5 to 0.7, and a
-  runout close to the observed one. ``dry_thickness=0.01`` m: thinner films
-  have no velocity, which stops millimetre films from racing ahead on the real
-  terrain. On slopes steeper than ``phi_eff`` thin films keep creeping, so the
-  run ends at ``--max-time`` (600 s), when over 99 % of the volume is at rest.
+* demo: ``kappa = 0.55``, ``phi_eff = 14.6`` degrees, no drainage; the release
+  comes to rest on the fan.
+* msh2021: ``kappa = 0.65``, ``phi_eff = 11.4`` degrees, chosen on this event
+  (the best overlap with the observed changed cells in a sweep of ``kappa``
+  from 0.5 to 0.7). ``hydraulic_diffusivity = 1e-5`` m2/s, the middle of the
+  paper's range for debris-flow mixtures of sand and gravel (1e-7 to 1e-3,
+  below Table 1), not chosen on this event: by (63) the metre-thick body
+  keeps its pore pressure through the runout while films of a centimetre
+  drain within seconds, regain ``phi_bed`` and stop. With D = 0 films on
+  slopes steeper than ``phi_eff`` never stop (``docs/sensitivity.md``). The
+  component's ``dry_thickness`` (1e-6 m).
 
 Transporting the pore pressure itself (``--pore-pressure-transport pressure``,
-as in (59)) without drainage lets a spreading flow keep its source's pressure,
-so its thin parts liquefy and run away.
+as in (59)) lets a spreading flow keep its source's pressure, so its thin
+parts liquefy and run away unless they drain.
 """
 
 import argparse
@@ -57,6 +60,10 @@ DEMO_DEFAULTS = {
     "internal_friction_angle": 35.0,
     "earth_pressure": "coulomb",
     "pore_pressure_ratio": 0.55,
+    "hydraulic_diffusivity": 0.0,
+    "fluid_viscosity": 0.0,
+    "basal_rheology": "coulomb",
+    "turbulence_coefficient": 500.0,
     "dry_thickness": 1e-6,
     "max_time": 600.0,
     "pore_pressure_transport": "ratio",
@@ -66,7 +73,11 @@ MSH2021_DEFAULTS = {
     "internal_friction_angle": 35.0,
     "earth_pressure": "coulomb",
     "pore_pressure_ratio": 0.65,
-    "dry_thickness": 1e-2,
+    "hydraulic_diffusivity": 1e-5,
+    "fluid_viscosity": 0.0,
+    "basal_rheology": "coulomb",
+    "turbulence_coefficient": 500.0,
+    "dry_thickness": 1e-6,
     "max_time": 600.0,
     "pore_pressure_transport": "ratio",
 }
@@ -525,12 +536,7 @@ def _simulate(grid, args, defaults, progress):
     start = time.perf_counter()
     flow = CoulombMixtureFlow(
         grid,
-        bed_friction_angle=_parameter(args, defaults, "bed_friction_angle"),
-        pore_pressure_ratio=_parameter(args, defaults, "pore_pressure_ratio"),
-        dry_thickness=_parameter(args, defaults, "dry_thickness"),
-        pore_pressure_transport=_parameter(args, defaults, "pore_pressure_transport"),
-        internal_friction_angle=_parameter(args, defaults, "internal_friction_angle"),
-        earth_pressure=_parameter(args, defaults, "earth_pressure"),
+        **{name: _parameter(args, defaults, name) for name, _, _ in _SCENE_OPTIONS},
         order=2,
     )
     initial_volume = flow.volume
@@ -554,6 +560,8 @@ def _describe(args, defaults, scene):
         f"{scene}: bed friction angle {friction:g} deg, pore-pressure ratio "
         f"{kappa:g} (effective friction angle {effective:.1f} deg), "
         f"{_parameter(args, defaults, 'pore_pressure_transport')} transport, "
+        f"D {_parameter(args, defaults, 'hydraulic_diffusivity'):g} m2/s, "
+        f"mu {_parameter(args, defaults, 'fluid_viscosity'):g} Pa s, "
         "dry thickness "
         f"{_parameter(args, defaults, 'dry_thickness'):g} m, max time "
         f"{_parameter(args, defaults, 'max_time'):g} s"
@@ -646,6 +654,22 @@ _SCENE_OPTIONS = (
         "pore_pressure_transport",
         "what the flow carries: the pore-pressure ratio or the pressure itself",
         {"choices": ("ratio", "pressure")},
+    ),
+    (
+        "hydraulic_diffusivity",
+        "D of the bed-normal pore-pressure diffusion (59), m2/s",
+        {"type": float},
+    ),
+    ("fluid_viscosity", "pore-fluid viscosity mu, Pa s", {"type": float}),
+    (
+        "basal_rheology",
+        "basal resistance: Coulomb friction, or with Voellmy's turbulent term",
+        {"choices": ("coulomb", "voellmy")},
+    ),
+    (
+        "turbulence_coefficient",
+        "Voellmy's xi of --basal-rheology voellmy, m/s2",
+        {"type": float},
     ),
     (
         "dry_thickness",

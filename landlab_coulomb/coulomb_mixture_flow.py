@@ -147,20 +147,6 @@ class CoulombMixtureFlow(Component):
         ``"ratio"`` keeps a uniform ``kappa`` uniform instead.
     curvature : bool, optional
         Include the centripetal normal stress of (31b) in basal friction.
-    basal_rheology : {"coulomb", "voellmy"}, optional
-        Basal resistance. ``"coulomb"``: the effective-stress Coulomb friction
-        of (31a)/(31b), the paper's. ``"voellmy"``: that friction plus the
-        turbulent resistance ``rho g |V|^2 / xi`` along the bed of Voellmy
-        (1955) and Salm (1993), the form AvaFrame, r.avaflow and RAMMS use
-        (D-Claw uses a Manning resistance instead). It is not a term of (39).
-        It vanishes at rest, so where material stops and what holds it are
-        the Coulomb friction's; moving, it bounds the speed: a uniform layer
-        of bed-normal thickness ``h`` on a plane tends to ``sqrt(xi h cos(theta)
-        (tan(theta) - (1 - lambda) tan(phi_bed)))``. Applied implicitly with the
-        Coulomb friction (``docs/decisions/voellmy-turbulent-resistance.md``).
-    turbulence_coefficient : float, optional
-        Voellmy's ``xi`` (m/s2, > 0) of ``basal_rheology="voellmy"``, unused
-        otherwise; a smaller ``xi`` resists more.
     lateral_viscous_stress : bool, optional
         Include the lateral viscous terms ``v_f mu h lap(v)`` of (39), written
         along the bed; closed boundaries are no-slip walls for them. They are
@@ -177,6 +163,20 @@ class CoulombMixtureFlow(Component):
     backend : str or backend, optional
         The kernel set (:mod:`landlab_coulomb.backends`): ``"numba-cpu"``, or
         an object with the same operations.
+    basal_rheology : {"coulomb", "voellmy"}, optional
+        Basal resistance. ``"coulomb"``: the effective-stress Coulomb friction
+        of (31a)/(31b), the paper's. ``"voellmy"``: that friction plus the
+        turbulent resistance ``rho g |V|^2 / xi`` along the bed of Voellmy
+        (1955) and Salm (1993), the form AvaFrame, r.avaflow and RAMMS use
+        (D-Claw uses a Manning resistance instead). It is not a term of (39).
+        It vanishes at rest, so where material stops and what holds it are
+        the Coulomb friction's; moving, it bounds the speed: a uniform layer
+        of bed-normal thickness ``h`` on a plane tends to ``sqrt(xi h cos(theta)
+        (tan(theta) - (1 - lambda) tan(phi_bed)))``. Applied implicitly with the
+        Coulomb friction (``docs/decisions/voellmy-turbulent-resistance.md``).
+    turbulence_coefficient : float, optional
+        Voellmy's ``xi`` (m/s2, > 0) of ``basal_rheology="voellmy"``, unused
+        otherwise; a smaller ``xi`` resists more.
 
     Examples
     --------
@@ -337,14 +337,14 @@ class CoulombMixtureFlow(Component):
         pore_pressure_diffusion="series",
         pore_pressure_transport="pressure",
         curvature=True,
-        basal_rheology="coulomb",
-        turbulence_coefficient=500.0,
         lateral_viscous_stress=True,
         order=2,
         cfl=0.45,
         g=9.80665,
         dry_thickness=1e-6,
         backend="numba-cpu",
+        basal_rheology="coulomb",
+        turbulence_coefficient=500.0,
     ):
         super().__init__(grid)
         if not isinstance(grid, RasterModelGrid):

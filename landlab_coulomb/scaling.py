@@ -43,6 +43,7 @@ __all__ = [
     "BAGNOLD_COLLISIONAL",
     "BAGNOLD_MACROVISCOUS",
     "FLUIDIZATION_NUMBER_THRESHOLD",
+    "MARGIN_THICKNESS",
     "PORE_PRESSURE_NUMBER_THRESHOLD",
     "RUNOUT_DURATION",
     "SAVAGE_NUMBER_THRESHOLD",
@@ -777,6 +778,12 @@ ASPECT_RATIO_THRESHOLD = 0.1
 questionable; the paper notes epsilon < 0.01 for almost all geophysical
 flows."""
 
+MARGIN_THICKNESS = 0.01
+"""Thickness (m) at which :func:`advise` judges a flow's margins by default:
+a 1 cm film. The basal viscous term grows as ``1/h^2`` and N_p as ``1/h^2``,
+so a term negligible at the bulk thickness can dominate such a film, and the
+margins are where a flow comes to rest (``docs/scaling.md``)."""
+
 BAGNOLD_MACROVISCOUS = 40.0
 """N_B below which Bagnold's stresses are macroviscous (informational only)."""
 
@@ -796,7 +803,11 @@ class Advice:
         (``3/(epsilon N_R)``), ``savage_number``, ``bagnold_number``,
         ``fluidization_number``, ``pore_pressure_number`` and
         ``basal_pore_pressure_retained`` (lambda/kappa from (63) after
-        :data:`RUNOUT_DURATION` for the full thickness).
+        :data:`RUNOUT_DURATION` for the full thickness); when the margins are
+        judged, ``margin_viscous_term_scale`` (``3/(epsilon N_R) (H/h_m)^2``),
+        ``viscous_dominance_thickness`` (m, below which the viscous term
+        exceeds the Coulomb term), ``margin_pore_pressure_number`` and
+        ``margin_basal_pore_pressure_retained``.
     messages : list of str
         Plain-English explanation of each number.
     warnings : list of str
@@ -808,7 +819,8 @@ class Advice:
         Booleans behind the advice: ``collisional_stresses_may_matter``,
         ``viscous_terms_negligible``, ``pore_pressure_persists`` (absent if
         D is unknown), ``shallow``, ``slow_relative_fluid_flow`` (absent if k
-        is unknown).
+        is unknown), and at the margins ``viscous_terms_negligible_at_margins``
+        and ``pore_pressure_persists_at_margins`` (absent if D is unknown).
     """
 
     numbers: dict = field(default_factory=dict)
@@ -834,6 +846,7 @@ def advise(
     fluid_volume_fraction=None,
     mixture_density=None,
     pore_pressure_ratio=None,
+    margin_thickness=MARGIN_THICKNESS,
     g=G,
 ):
     """Evaluate the paper's dimensionless numbers for a scene and advise settings.
@@ -868,6 +881,12 @@ def advise(
         kappa, the typical basal pore-pressure ratio, in [0, 1]. If given,
         the viscous criterion compares ``3/(epsilon N_R)`` with the reduced
         Coulomb term ``(1 - kappa)``.
+    margin_thickness : float or None, optional
+        h_m (m, > 0), the thickness at which the margins are judged as well
+        as the bulk (default :data:`MARGIN_THICKNESS`, 1 cm); None, or a value
+        not below ``thickness``, judges the bulk only. A term is suggested
+        off (``fluid_viscosity=0``, ``hydraulic_diffusivity=0``) only if it
+        is negligible at both thicknesses: margins are where a flow stops.
     g : float, optional
         m/s2.
 
@@ -906,6 +925,9 @@ def advise(
         )
     else:
         kappa = None
+    if margin_thickness is not None:
+        margin_thickness = float(_positive("margin_thickness", margin_thickness))
+    margins = margin_thickness is not None and margin_thickness < H
     if permeability is not None and hydraulic_diffusivity is None:
         raise ValueError(
             "hydraulic_diffusivity is required when permeability is given: the "
@@ -939,27 +961,55 @@ def advise(
     coulomb = 1.0 if kappa is None else 1.0 - kappa
     negligible = visc < VISCOUS_TERM_THRESHOLD * coulomb
     verdict["viscous_terms_negligible"] = negligible
+    keep_viscosity = not negligible
     reduced = "" if kappa is None else f" x (1 - kappa) = {coulomb:.3g}"
     msg.append(
         f"Quasi-Reynolds number N_R = {n_r:.3g} (58). In (57) the basal viscous "
         f"drag scales as 3/(epsilon N_R) = {visc:.3g}, compared with an O(1) "
         f"basal Coulomb term{reduced}: viscous terms are "
         + (
-            f"negligible (below {VISCOUS_TERM_THRESHOLD:g} of it), so "
-            "fluid_viscosity=0 is suggested."
+            f"negligible (below {VISCOUS_TERM_THRESHOLD:g} of it) at this thickness."
             if negligible
             else "not negligible; keep fluid_viscosity."
         )
     )
-    if negligible:
+    if margins:
+        # The drag's deceleration 3 v_f mu V / (rho h^2) against a Coulomb
+        # term that does not depend on h (the same velocity scale sqrt(gL)).
+        margin_visc = visc * (H / margin_thickness) ** 2
+        dominance = H * math.sqrt(visc / coulomb) if coulomb > 0.0 else math.inf
+        num.update(
+            margin_viscous_term_scale=margin_visc,
+            viscous_dominance_thickness=dominance,
+        )
+        negligible_at_margins = margin_visc < VISCOUS_TERM_THRESHOLD * coulomb
+        verdict["viscous_terms_negligible_at_margins"] = negligible_at_margins
+        msg.append(
+            f"At a {margin_thickness:g} m margin the viscous term is "
+            f"3/(epsilon N_R) (H/h)^2 = {margin_visc:.3g}; it exceeds the "
+            f"Coulomb term where the flow is thinner than {dominance:.3g} m."
+        )
+        if negligible and not negligible_at_margins:
+            keep_viscosity = True
+            msg.append(
+                "Viscous terms are negligible for the bulk but not at the "
+                "margins, where they limit the speed of thin films (to a "
+                "terminal speed that falls as h^2): keep fluid_viscosity."
+            )
+    if keep_viscosity:
+        adv.settings["fluid_viscosity"] = mu
+    else:
         adv.settings["fluid_viscosity"] = 0.0
         msg.append(
-            "This assumes the basal Coulomb friction is not nearly cancelled by "
-            "pore pressure (lambda well below 1) and ignores thin margins, "
-            "where the viscous drag grows as 1/h."
+            "fluid_viscosity=0 is suggested. This assumes the basal Coulomb "
+            "friction is not nearly cancelled by pore pressure (lambda well "
+            "below 1)"
+            + (
+                "."
+                if margins
+                else " and ignores thin margins, where the viscous drag grows as 1/h^2."
+            )
         )
-    else:
-        adv.settings["fluid_viscosity"] = mu
     adv.settings["fluid_volume_fraction"] = vf
     adv.settings["mixture_density"] = rho
 
@@ -1040,21 +1090,46 @@ def advise(
         num["basal_pore_pressure_retained"] = retained
         persists = n_p < PORE_PRESSURE_NUMBER_THRESHOLD
         verdict["pore_pressure_persists"] = persists
+        keep_diffusivity = not persists
         msg.append(
             f"Pore-pressure number N_p = {n_p:.3g} (61). By (63) a layer of the "
             f"full thickness keeps {100 * retained:.3g} % of its basal pore "
             f"pressure after {RUNOUT_DURATION:g} sqrt(L/g) = {t_run:.3g} s. "
             + (
-                "Pore pressure persists through the runout, so "
-                "hydraulic_diffusivity=0 is suggested."
+                "Pore pressure persists through the runout at this thickness."
                 if persists
                 else "Pore pressure diffuses during the runout; keep "
                 "hydraulic_diffusivity."
             )
         )
-        if persists:
+        h_drain = H * math.sqrt(n_p / PORE_PRESSURE_NUMBER_THRESHOLD)
+        if margins:
+            margin_n_p = n_p * (H / margin_thickness) ** 2
+            margin_retained = float(
+                basal_pore_pressure_ratio(margin_thickness, t_run, D)
+            )
+            num.update(
+                margin_pore_pressure_number=margin_n_p,
+                margin_basal_pore_pressure_retained=margin_retained,
+            )
+            persists_at_margins = margin_n_p < PORE_PRESSURE_NUMBER_THRESHOLD
+            verdict["pore_pressure_persists_at_margins"] = persists_at_margins
+            msg.append(
+                f"At a {margin_thickness:g} m margin N_p = {margin_n_p:.3g} and "
+                f"the bed keeps {100 * margin_retained:.3g} % of its pore "
+                f"pressure after {t_run:.3g} s; pore pressure persists only "
+                f"where the flow is thicker than {h_drain:.3g} m."
+            )
+            if persists and not persists_at_margins:
+                keep_diffusivity = True
+                msg.append(
+                    "Pore pressure persists in the bulk but drains at the "
+                    "margins, which then regain their friction and stop: "
+                    "keep hydraulic_diffusivity."
+                )
+        if not keep_diffusivity:
             adv.settings["hydraulic_diffusivity"] = 0.0
-            h_drain = H * math.sqrt(n_p / PORE_PRESSURE_NUMBER_THRESHOLD)
+            msg.append("hydraulic_diffusivity=0 is suggested.")
             warn.append(
                 "Thin margins drain faster: N_p scales as 1/H^2, so where the "
                 f"flow is thinner than about {h_drain:.3g} m N_p exceeds "

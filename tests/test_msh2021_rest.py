@@ -11,7 +11,7 @@ ever (4.2e-7 m/s at 1200 s): the earth-pressure projection runs before basal
 friction and shared their held neighbours' trial velocities with them through
 locked faces. With the rest test of the Coulomb closure (a static state that
 holds them exists, ``docs/decisions/rest-by-static-admissibility.md``) it is
-at rest after 179.5 s, no outflow.
+at rest after 183.9 s, no outflow.
 """
 
 import numpy as np
@@ -66,8 +66,8 @@ def test_msh2021_answer_does_not_depend_on_dry_thickness():
     for dry_thickness 1e-6, 1e-5, 1e-4 and 1e-3 m msh2021 comes to rest, no
     node's running maximum speed exceeds the speed bound, and the deposit's
     footprint (cells thicker than 0.1 m) is the same to a few cells.
-    Measured: at rest at 179.5, 184.5, 184.5 and 186.8 s; the same 47 cells
-    each time; the largest speed 4.1-4.6 m/s, at most 8.5 % of the bound."""
+    Measured: at rest at 183.9, 179.4, 184.5 and 186.8 s; the same 47 cells
+    each time; the largest speed 4.1-5.0 m/s, at most 9.3 % of the bound."""
     flow, reference, ratio = _run_to_rest(1e-6)
     assert flow.is_at_rest and ratio.max() <= 1.0
     for dry_thickness in (1e-5, 1e-4, 1e-3):
@@ -75,3 +75,45 @@ def test_msh2021_answer_does_not_depend_on_dry_thickness():
         assert flow.is_at_rest, dry_thickness
         assert ratio.max() <= 1.0, dry_thickness
         assert np.count_nonzero(footprint != reference) <= 3, dry_thickness
+
+
+def test_msh2021_command_defaults_come_to_rest():
+    """The real-terrain issue, item 1: with the defaults of ``landlab-coulomb
+    msh2021`` (kappa 0.65 carried as a ratio, D = 1e-5 m2/s from the paper's
+    range) the films drain by (63), regain phi_bed and stop, while the
+    metre-thick body keeps its pore pressure. Measured: at rest at 369.6 s, no
+    outflow, largest speed 29.9 m/s; films drained to lambda = 0, the body
+    kept 93 % of kappa. With D = 0, the command's default
+    before, it was not at rest at 600 s: 143 cells (2,230 m3) still moving,
+    films at up to 47 m/s (``docs/sensitivity.md``; 478 m/s before thin faces
+    moved their mass, ``docs/decisions/face-velocity-of-thin-cells.md``)."""
+    from landlab_coulomb.cli import MSH2021_DEFAULTS
+
+    scene = msh2021_or_skip()
+    grid = scene[0] if isinstance(scene, tuple) else scene
+    bed = grid.at_node["topographic__elevation"].copy()
+    thickness = grid.at_node["mass_flow__thickness"]
+    highest = (bed + thickness)[thickness > 0.0].max()
+    g = 9.80665
+    bound = np.sqrt(2.0 * g * np.maximum(highest - bed, 0.0)) + 2.0 * np.sqrt(
+        g * thickness.max()
+    )
+    parameters = {k: v for k, v in MSH2021_DEFAULTS.items() if k != "max_time"}
+    kappa = parameters["pore_pressure_ratio"]
+    flow = CoulombMixtureFlow(grid, **parameters)
+    volume = flow.volume
+    elapsed = flow.run_until_rest(MSH2021_DEFAULTS["max_time"])
+    assert flow.is_at_rest and elapsed < MSH2021_DEFAULTS["max_time"]
+    assert flow.outflow_volume == 0.0
+    assert abs(flow.volume - volume) <= 1e-9 * volume
+    assert (grid.at_node["mass_flow__max_speed"] <= bound).all()
+    lam = grid.at_node["mass_flow__basal_pore_pressure"] / np.where(
+        thickness > 0.0, 2000.0 * g * thickness, np.inf
+    )
+    films = (thickness > 1e-6) & (thickness < 0.01)
+    body = thickness > 1.0
+    assert films.any() and body.any()
+    # Measured: films (284 cells, 1 um to 1 cm) lambda <= 2.4e-13; the body
+    # (73 cells over 1 m) 0.607 by volume, 0.93 kappa.
+    assert lam[films].max() <= 0.01 * kappa
+    assert np.average(lam[body], weights=thickness[body]) >= 0.9 * kappa

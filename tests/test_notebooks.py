@@ -11,6 +11,8 @@ from pathlib import Path
 
 import pytest
 
+from landlab_coulomb.scenes import find_data_dir
+
 nbformat = pytest.importorskip("nbformat")
 nbclient = pytest.importorskip("nbclient")
 pytest.importorskip("ipykernel")
@@ -20,7 +22,11 @@ NOTEBOOKS = [
     "quickstart.ipynb",
     "coulomb_mixture_theory.ipynb",
     "landscape_with_debris_flows.ipynb",
+    "msh2021_real_event.ipynb",
 ]
+#: Notebooks that read the bundled data folder (skipped where it is absent,
+#: like the tests of the scene).
+NEEDS_DATA = {"msh2021_real_event.ipynb"}
 CELL_TIMEOUT = 300  # s per cell
 
 
@@ -43,6 +49,11 @@ def test_notebook_is_stored_without_outputs(name):
 
 @pytest.mark.parametrize("name", NOTEBOOKS)
 def test_notebook_runs_without_errors(name):
+    if name in NEEDS_DATA:
+        try:
+            find_data_dir()
+        except FileNotFoundError as error:
+            pytest.skip(f"data folder not available: {error}")
     nb = _read(name)
     client = nbclient.NotebookClient(
         nb,

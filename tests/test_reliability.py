@@ -521,3 +521,32 @@ def test_pile_at_rest_keeps_its_pore_pressure_bit_for_bit(earth_pressure, transp
             np.testing.assert_array_equal(p, start)
         else:
             assert np.all(p <= start) and np.any(p < start)
+
+
+def test_film_just_above_dry_thickness_carries_its_mass():
+    """A film cell 1.2 um thick (``dry_thickness`` 1 um) sliding down a 20
+    degree plane between a held 30 um film upslope and a 9 nm one downslope:
+    its reconstructed face depth (0.6 um) is below ``dry_thickness``. That
+    face's velocity was set to 0, so no mass left the cell while its velocity
+    grew. On msh2021 (kappa 0.65, D = 0) such a cell, its neighbours all at
+    rest or dry, reached 478 m/s, over four times the speed bound. Now a face
+    moves whatever it holds: measured, 24 % of the film's volume is downslope
+    after 2 s (before: 0.008 %;
+    ``docs/decisions/face-velocity-of-thin-cells.md``)."""
+    grid = RasterModelGrid((5, 12), xy_spacing=10.0)
+    grid.add_field(
+        "topographic__elevation",
+        math.tan(math.radians(20.0)) * grid.x_of_node,
+        at="node",
+    )
+    h = grid.add_zeros("mass_flow__thickness", at="node")
+    film, upslope, downslope = 2 * 12 + 6, 2 * 12 + 7, 2 * 12 + 5
+    h[[film, upslope, downslope]] = 1.2e-6, 3.0e-5, 9.0e-9
+    friction = np.full(grid.number_of_nodes, 5.0)
+    friction[upslope] = 40.0
+    flow = CoulombMixtureFlow(grid, bed_friction_angle=friction)
+    below = grid.x_of_node < grid.x_of_node[film]
+    before = h[below].sum()
+    flow.run_one_step(2.0)
+    moved = (h[below].sum() - before) / 1.2e-6
+    assert moved > 0.1

@@ -302,7 +302,7 @@ def advise_table(key, **kw):
         max_solid_volume_fraction=sc.TABLE_1_MAX_SOLID_VOLUME_FRACTION,
         fluid_volume_fraction=f.fluid_volume_fraction,
         mixture_density=f.mixture_density,
-        **kw,
+        **{"margin_thickness": None, **kw},
     )
 
 
@@ -383,6 +383,57 @@ def test_advise_miniature_flow_is_viscous():
     assert adv.settings["fluid_viscosity"] == 1.0
     # mixture density from (6): 2650 * 0.5 + 1000 * 0.5
     assert adv.settings["mixture_density"] == pytest.approx(1825.0)
+
+
+def test_advise_judges_the_margins():
+    """Real-terrain issue, item 1: a term negligible for the bulk but not for
+    a 1 cm film is kept. Yake Dake (H = 2 m, mu = 0.1 Pa s, D = 1e-3 m2/s):
+    3/(eps N_R) = 1.5e-4 and N_p = 0.0025 in the bulk, both below 0.01, but
+    (H/h)^2 = 4e4 times larger at h = 0.01 m, where the film's bed keeps none
+    of its pore pressure by (63)."""
+    bulk = advise_table("yake_dake")
+    adv = advise_table("yake_dake", margin_thickness=0.01)
+    f = sc.TABLE_1["yake_dake"]
+    scale = (f.thickness / 0.01) ** 2
+    assert scale == pytest.approx(4e4, rel=1e-12)
+    assert adv.numbers["margin_viscous_term_scale"] == pytest.approx(
+        bulk.numbers["viscous_term_scale"] * scale, rel=1e-12
+    )
+    assert adv.numbers["margin_pore_pressure_number"] == pytest.approx(
+        bulk.numbers["pore_pressure_number"] * scale, rel=1e-12
+    )
+    # At the dominance thickness the viscous term equals the Coulomb term (1).
+    h_v = adv.numbers["viscous_dominance_thickness"]
+    assert bulk.numbers["viscous_term_scale"] * (f.thickness / h_v) ** 2 == (
+        pytest.approx(1.0, rel=1e-12)
+    )
+    t_run = sc.RUNOUT_DURATION * math.sqrt(f.length / sc.G)
+    assert adv.numbers["margin_basal_pore_pressure_retained"] == pytest.approx(
+        float(an.basal_pore_pressure_ratio(0.01, t_run, f.hydraulic_diffusivity)),
+        rel=1e-12,
+    )
+    assert adv.numbers["margin_basal_pore_pressure_retained"] < 1e-6
+    v = adv.verdicts
+    assert v["viscous_terms_negligible"] and v["pore_pressure_persists"]
+    assert not v["viscous_terms_negligible_at_margins"]
+    assert not v["pore_pressure_persists_at_margins"]
+    assert adv.settings["fluid_viscosity"] == f.fluid_viscosity
+    assert adv.settings["hydraulic_diffusivity"] == f.hydraulic_diffusivity
+    assert not any("Thin margins drain faster" in w for w in adv.warnings)
+    # Bulk only: the terms are dropped, with the thin-margin warning.
+    assert bulk.settings["fluid_viscosity"] == 0.0
+    assert bulk.settings["hydraulic_diffusivity"] == 0.0
+    assert "viscous_terms_negligible_at_margins" not in bulk.verdicts
+    # Elm (air, mu = 2e-5 Pa s): negligible at the margins too, so mu = 0.
+    elm = advise_table("elm", margin_thickness=0.01)
+    assert elm.verdicts["viscous_terms_negligible_at_margins"] is True
+    assert elm.settings["fluid_viscosity"] == 0.0
+    # A margin no thinner than the flow judges the bulk only.
+    thick = advise_table("yake_dake", margin_thickness=f.thickness)
+    assert "margin_viscous_term_scale" not in thick.numbers
+    assert thick.settings == bulk.settings
+    with pytest.raises(ValueError, match="margin_thickness"):
+        advise_table("yake_dake", margin_thickness=-0.01)
 
 
 def test_advise_requires_diffusivity_with_permeability():

@@ -164,9 +164,12 @@ def face_fluxes(
                 b_star = max(eta_l - h_l, eta_r - h_r)
                 hs_l = max(0.0, eta_l - b_star)
                 hs_r = max(0.0, eta_r - b_star)
-                if not is_wet(hs_l, dry_thickness):
+                # Only an empty face has no velocity: a thinner-than-dry one
+                # still carries its cell's mass away
+                # (docs/decisions/face-velocity-of-thin-cells.md).
+                if hs_l <= 0.0:
                     vn_l = 0.0
-                if not is_wet(hs_r, dry_thickness):
+                if hs_r <= 0.0:
                     vn_r = 0.0
                 g_face = 0.5 * (g_l + g_r)
                 mass, momentum = hll_flux(hs_l, vn_l, hs_r, vn_r, g_face)
