@@ -17,7 +17,7 @@ wall time of each run, the machine) and ``msh2021_sensitivity.png`` (threat
 score and runout against each input). One numba thread per run; ``--jobs``
 runs that many at once (wall times are then measured side by side).
 
-Run: ``python benchmarks/msh2021_sensitivity.py [--jobs 2] [--max-time 600]``.
+Run: ``python benchmarks/msh2021_sensitivity.py [--jobs 2] [--max-time 1200]``.
 """
 
 import argparse
@@ -56,7 +56,10 @@ def _one_thread():
 
 
 def one_run(parameters, max_time):
-    """Run msh2021 with ``parameters``; return its record and score."""
+    """Run msh2021 with ``parameters``; return its record, its score and what
+    is still moving at the end (cells, m3, m/s)."""
+    import numpy as np
+
     from landlab_coulomb import CoulombMixtureFlow
     from landlab_coulomb.cli import run_to_rest
     from landlab_coulomb.scenes import msh2021
@@ -73,12 +76,27 @@ def one_run(parameters, max_time):
         flow, release, surface, rest, flow.time, threshold=THRESHOLD,
         outflow_volume=flow.outflow_volume, wall_time=wall,
     )  # fmt: skip
+    at_node = grid.at_node
+    speed = np.hypot(at_node["mass_flow__x_velocity"], at_node["mass_flow__y_velocity"])
+    moving = speed > 0.0
+    still_moving = {
+        "cells": int(moving.sum()),
+        "volume": float(at_node["mass_flow__thickness"][moving].sum())
+        * grid.dx
+        * grid.dy,
+        "largest_speed": float(speed.max()),
+    }
     score = score_change_maps(
         grid.at_node["mass_flow__thickness"] - release,
         grid.at_node["observed__elevation_change"],
         grid, threshold=THRESHOLD, source=release > 0.0, elevation=surface,
     )  # fmt: skip
-    return {"parameters": parameters, "record": record, "score": score.as_dict()}
+    return {
+        "parameters": parameters,
+        "record": record,
+        "score": score.as_dict(),
+        "still_moving": still_moving,
+    }
 
 
 def mass_wasting_runout_score():
@@ -167,7 +185,9 @@ def plot(results, reference, path):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--jobs", type=int, default=1, help="runs at once")
-    parser.add_argument("--max-time", type=float, default=600.0, help="s per run")
+    parser.add_argument(
+        "--max-time", type=float, default=1200.0, help="most simulated s per run"
+    )
     args = parser.parse_args(argv)
     RESULTS.mkdir(exist_ok=True)
     todo = list(cases())
@@ -188,7 +208,12 @@ def main(argv=None):
             print(
                 f"{name:>22} {value!s:>8}: threat {score['threat_score']:.3f}, "
                 f"runout {score['modelled_runout']:.0f} m, "
-                + (f"rest {rest:.0f} s" if math.isfinite(rest) else "not at rest")
+                + (
+                    f"rest {rest:.0f} s"
+                    if math.isfinite(rest)
+                    else "not at rest: {cells} cells, {volume:.3g} m3 at up to "
+                    "{largest_speed:.2g} m/s".format(**result["still_moving"])
+                )
                 + f", max speed {record['max_speed']:.1f} m/s, "
                 f"wall {record['wall_time']:.0f} s",
                 flush=True,

@@ -19,7 +19,7 @@ pore-pressure ratio ``kappa`` carried by the flow as a ratio
   (the best overlap with the observed changed cells in a sweep of ``kappa``
   from 0.5 to 0.7). ``hydraulic_diffusivity = 1e-5`` m2/s, the middle of the
   paper's range for debris-flow mixtures of sand and gravel (1e-7 to 1e-3,
-  below Table 1), not chosen on this event: by (63) the metre-thick body
+  section 7), not chosen on this event: by (63) the metre-thick body
   keeps its pore pressure through the runout while films of a centimetre
   drain within seconds, regain ``phi_bed`` and stop. With D = 0 films on
   slopes steeper than ``phi_eff`` never stop (``docs/sensitivity.md``). The

@@ -814,7 +814,8 @@ class Advice:
         Conditions under which the model or the suggested settings may be
         inadequate.
     settings : dict
-        Keyword arguments for ``CoulombMixtureFlow``.
+        Keyword arguments for ``CoulombMixtureFlow``; ``basal_rheology`` only
+        where N_S > :data:`SAVAGE_NUMBER_THRESHOLD` (``"voellmy"``).
     verdicts : dict
         Booleans behind the advice: ``collisional_stresses_may_matter``,
         ``viscous_terms_negligible``, ``pore_pressure_persists`` (absent if
@@ -1030,8 +1031,13 @@ def advise(
             warn.append(
                 f"Savage number N_S = {n_s:.3g} > {SAVAGE_NUMBER_THRESHOLD}: "
                 "collisional grain stresses may affect the dynamics; the "
-                "Coulomb mixture model neglects them."
+                "Coulomb mixture model neglects them. basal_rheology="
+                "'voellmy' is suggested: its rho g |V|^2 / xi grows with the "
+                "square of the speed, as collisional grain stresses grow "
+                "with the square of the shear rate; xi is not given by the "
+                "paper's numbers and must come from other evidence."
             )
+            adv.settings["basal_rheology"] = "voellmy"
         if max_solid_volume_fraction is not None:
             n_b = float(
                 bagnold_number(

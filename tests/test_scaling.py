@@ -336,6 +336,10 @@ def test_advise_on_table_1_flows(key):
     # warnings: the Savage-number warning only where N_S > 0.1; never Bagnold
     savage_warn = [w for w in adv.warnings if "Savage" in w]
     assert bool(savage_warn) is exp["collisional"]
+    # Voellmy's term, as the stand-in for collisional stresses, only then.
+    assert ("basal_rheology" in adv.settings) is exp["collisional"]
+    if exp["collisional"]:
+        assert adv.settings["basal_rheology"] == "voellmy"
     assert not any("Bagnold" in w for w in adv.warnings)
     # settings
     assert adv.settings["fluid_viscosity"] == 0.0
