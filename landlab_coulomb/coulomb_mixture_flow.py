@@ -9,9 +9,12 @@ checks, and the calls a model makes; the time stepping is
 each term of (39) to its module.
 """
 
+import warnings
+
 import numpy as np
 from landlab import Component, RasterModelGrid
 
+from .fv.coarse_grid import slopes_at_order_one
 from .parameters import (
     DENOMINATOR_FLOOR,
     Parameters,
@@ -432,6 +435,7 @@ class CoulombMixtureFlow(Component):
             rough_walls=closed_boundaries == "rough",
             inverse_turbulence_coefficient=1.0 / turbulence_coefficient,
         )
+        self._warned_coarse = False
         self._stepper = SSPRK2Stepper(
             self._kinds,
             self._parameters,
@@ -934,11 +938,54 @@ class CoulombMixtureFlow(Component):
 
     def _advance(self, duration, stop_at_rest):
         self._sync_from_fields()
+        if self._parameters.order == 1 and not self._warned_coarse:
+            self._warn_if_too_coarse_for_order_one()
         elapsed, touched = self._stepper.advance(duration, stop_at_rest)
         self._write_pore_pressure(touched)
         self._read_back_pore_pressure(touched)
         self._remember_fields()
         return elapsed
+
+    def _warn_if_too_coarse_for_order_one(self):
+        """Warn (once) where order 1 loses over 10 % of the driving force of
+        material that should slide
+        (:func:`~landlab_coulomb.fv.coarse_grid.slopes_at_order_one`)."""
+        stepper = self._stepper
+        p = self._parameters
+        thickness = stepper.thickness
+        wet = (self._kinds == CORE) & (thickness > p.dry_thickness)
+        if not np.any(wet):
+            return
+        full, kept = slopes_at_order_one(stepper.bed, thickness, p.dx, p.dy)
+        pressure = self._grid.at_node["mass_flow__basal_pore_pressure"]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ratio = (
+                (1.0 + full * full)
+                * pressure.reshape(self._shape)
+                / (p.density * p.gravity * thickness)
+            )
+        friction = (1.0 - np.clip(np.nan_to_num(ratio), 0.0, 1.0)) * (
+            stepper.materials.tan_bed_friction
+        )
+        sliding = wet & (full > friction)
+        lossy = sliding & (kept < 0.9 * full)
+        volume = thickness[wet].sum()
+        share = thickness[lossy].sum() / volume
+        if share <= 0.01:
+            return
+        self._warned_coarse = True
+        stalled = thickness[sliding & (kept <= friction)].sum() / volume
+        warnings.warn(
+            f"order=1: {100 * share:.3g} % of the wet volume should slide where "
+            "the bed drops more than 0.2 H per cell (dx tan(theta) against "
+            "the thickness H); there the first-order reconstruction keeps "
+            f"only {np.min(kept[lossy] / full[lossy]):.2g}-0.9 of the driving "
+            f"force, and {100 * stalled:.3g} % cannot start at all. Use "
+            "order=2, or cells with dx tan(theta) below 0.2 H "
+            "(docs/decisions/order-one-on-coarse-grids.md).",
+            UserWarning,
+            stacklevel=3,
+        )
 
     def _read_back_pore_pressure(self, box):
         """Take the pore-pressure state of the box back from the fields just

@@ -907,6 +907,16 @@ def advise(
     ...            hydraulic_diffusivity=0.1, grain_diameter=0.5, shear_rate=5.0)
     >>> a.settings["fluid_viscosity"], a.verdicts["collisional_stresses_may_matter"]
     (0.0, False)
+
+    The settings are keywords of the component, so it is built from the advice
+    in one line, with the terms the advice drops switched off:
+
+    >>> from landlab import RasterModelGrid
+    >>> from landlab_coulomb import CoulombMixtureFlow
+    >>> grid = RasterModelGrid((5, 5), xy_spacing=10.0)
+    >>> _ = grid.add_zeros("topographic__elevation", at="node")
+    >>> _ = grid.add_zeros("mass_flow__thickness", at="node")
+    >>> flow = CoulombMixtureFlow(grid, **a.settings)
     """
     H = float(_positive("thickness", thickness))
     L = float(_positive("length", length))

@@ -469,3 +469,33 @@ def test_table_1_elm_one_thickness_and_yake_dake_gravity():
     )
     assert at_10 == pytest.approx(0.0025, rel=1e-12)
     assert "10.0" in sc.TABLE_1_DISCREPANCIES[("yake_dake", "pore_pressure_number")]
+
+
+def test_component_from_the_advice_in_one_line():
+    """Speed-against-accuracy issue: ``CoulombMixtureFlow(grid, **settings)``
+    with the terms the advice drops switched off (Elm: mu = 0, so no drag and
+    no lateral viscosity; the USGS flume at kappa = 0.9 with its margins:
+    mu = 0.1 Pa s kept, D kept, Voellmy suggested)."""
+    from landlab import RasterModelGrid
+
+    from landlab_coulomb import CoulombMixtureFlow
+    from landlab_coulomb.physics.basal_rheology import VOELLMY
+
+    def built(advice):
+        grid = RasterModelGrid((5, 5), xy_spacing=10.0)
+        grid.add_zeros("topographic__elevation", at="node")
+        grid.add_zeros("mass_flow__thickness", at="node")
+        return CoulombMixtureFlow(grid, **advice.settings)._parameters
+
+    elm = built(advise_table("elm", margin_thickness=0.01))
+    assert elm.drag_coefficient == 0.0 and elm.viscosity == 0.0
+    assert elm.diffusivity == sc.TABLE_1["elm"].hydraulic_diffusivity
+    flume = built(
+        advise_table("usgs_flume", margin_thickness=0.01, pore_pressure_ratio=0.9)
+    )
+    f = sc.TABLE_1["usgs_flume"]
+    assert flume.drag_coefficient == pytest.approx(
+        3.0 * f.fluid_volume_fraction * f.fluid_viscosity / f.mixture_density
+    )
+    assert flume.diffusivity == f.hydraulic_diffusivity
+    assert flume.rheology == VOELLMY
