@@ -975,12 +975,13 @@ class CoulombMixtureFlow(Component):
             return
         self._warned_coarse = True
         stalled = thickness[sliding & (kept <= friction)].sum() / volume
+        kept_share = np.average(kept[lossy] / full[lossy], weights=thickness[lossy])
         warnings.warn(
             f"order=1: {100 * share:.3g} % of the wet volume should slide where "
             "the bed drops more than 0.2 H per cell (dx tan(theta) against "
             "the thickness H); there the first-order reconstruction keeps "
-            f"only {np.min(kept[lossy] / full[lossy]):.2g}-0.9 of the driving "
-            f"force, and {100 * stalled:.3g} % cannot start at all. Use "
+            f"{kept_share:.2g} of the driving force (volume-weighted), and "
+            f"{100 * stalled:.3g} % cannot start at all. Use "
             "order=2, or cells with dx tan(theta) below 0.2 H "
             "(docs/decisions/order-one-on-coarse-grids.md).",
             UserWarning,
