@@ -800,9 +800,10 @@ class Advice:
     numbers : dict
         The dimensionless numbers that could be evaluated, keyed by
         ``aspect_ratio``, ``quasi_reynolds_number``, ``viscous_term_scale``
-        (``3/(epsilon N_R)``), ``savage_number``, ``bagnold_number``,
-        ``fluidization_number``, ``pore_pressure_number`` and
-        ``basal_pore_pressure_retained`` (lambda/kappa from (63) after
+        (``3/(epsilon N_R)``), ``lateral_viscous_term_scale`` (``epsilon /
+        N_R``, the lateral viscous terms of (57)), ``savage_number``,
+        ``bagnold_number``, ``fluidization_number``, ``pore_pressure_number``
+        and ``basal_pore_pressure_retained`` (lambda/kappa from (63) after
         :data:`RUNOUT_DURATION` for the full thickness); when the margins are
         judged, ``margin_viscous_term_scale`` (``3/(epsilon N_R) (H/h_m)^2``),
         ``viscous_dominance_thickness`` (m, below which the viscous term
@@ -815,10 +816,13 @@ class Advice:
         inadequate.
     settings : dict
         Keyword arguments for ``CoulombMixtureFlow``; ``basal_rheology`` only
-        where N_S > :data:`SAVAGE_NUMBER_THRESHOLD` (``"voellmy"``).
+        where N_S > :data:`SAVAGE_NUMBER_THRESHOLD` (``"voellmy"``), and
+        ``lateral_viscous_stress=False`` where ``fluid_viscosity`` is kept but
+        the lateral viscous terms are negligible.
     verdicts : dict
         Booleans behind the advice: ``collisional_stresses_may_matter``,
-        ``viscous_terms_negligible``, ``pore_pressure_persists`` (absent if
+        ``viscous_terms_negligible``, ``lateral_viscous_stress_negligible``,
+        ``pore_pressure_persists`` (absent if
         D is unknown), ``shallow``, ``slow_relative_fluid_flow`` (absent if k
         is unknown), and at the margins ``viscous_terms_negligible_at_margins``
         and ``pore_pressure_persists_at_margins`` (absent if D is unknown).
@@ -1007,8 +1011,23 @@ def advise(
                 "margins, where they limit the speed of thin films (to a "
                 "terminal speed that falls as h^2): keep fluid_viscosity."
             )
+    # (57)'s lateral viscous terms, eps h/N_R d2v/dx2, against its basal drag
+    # (3 / eps N_R) v/h: eps^2 / 3 of it, and thinner still at a margin.
+    lateral = eps / n_r
+    num["lateral_viscous_term_scale"] = lateral
+    verdict["lateral_viscous_stress_negligible"] = (
+        lateral < VISCOUS_TERM_THRESHOLD * coulomb
+    )
     if keep_viscosity:
         adv.settings["fluid_viscosity"] = mu
+        if verdict["lateral_viscous_stress_negligible"]:
+            adv.settings["lateral_viscous_stress"] = False
+            msg.append(
+                f"The lateral viscous terms of (57) scale as epsilon/N_R = "
+                f"{lateral:.3g}, eps^2/3 of the basal drag: "
+                "lateral_viscous_stress=False is suggested (the basal drag "
+                "stays)."
+            )
     else:
         adv.settings["fluid_viscosity"] = 0.0
         msg.append(

@@ -475,7 +475,8 @@ def test_component_from_the_advice_in_one_line():
     """Speed-against-accuracy issue: ``CoulombMixtureFlow(grid, **settings)``
     with the terms the advice drops switched off (Elm: mu = 0, so no drag and
     no lateral viscosity; the USGS flume at kappa = 0.9 with its margins:
-    mu = 0.1 Pa s kept, D kept, Voellmy suggested)."""
+    mu = 0.1 Pa s kept for the basal drag but not the lateral viscous stress,
+    D kept, Voellmy suggested)."""
     from landlab import RasterModelGrid
 
     from landlab_coulomb import CoulombMixtureFlow
@@ -499,3 +500,15 @@ def test_component_from_the_advice_in_one_line():
     )
     assert flume.diffusivity == f.hydraulic_diffusivity
     assert flume.rheology == VOELLMY
+    # The lateral viscous terms of (57), eps/N_R, are eps^2/3 of the basal
+    # drag: negligible, so off, while the drag stays.
+    advice = advise_table("usgs_flume", margin_thickness=0.01, pore_pressure_ratio=0.9)
+    n = advice.numbers
+    assert n["lateral_viscous_term_scale"] == pytest.approx(
+        n["aspect_ratio"] / n["quasi_reynolds_number"], rel=1e-15
+    )
+    assert n["lateral_viscous_term_scale"] == pytest.approx(
+        n["aspect_ratio"] ** 2 / 3.0 * n["viscous_term_scale"], rel=1e-12
+    )
+    assert advice.settings["lateral_viscous_stress"] is False
+    assert flume.viscosity == 0.0 and flume.drag_coefficient > 0.0
