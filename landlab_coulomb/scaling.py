@@ -1011,6 +1011,13 @@ def advise(
                 "margins, where they limit the speed of thin films (to a "
                 "terminal speed that falls as h^2): keep fluid_viscosity."
             )
+            warn.append(
+                "With fluid_viscosity > 0, films on beds steeper than their "
+                "friction angle slide at a terminal speed that falls as h^2 "
+                "but is never 0, so run_until_rest may run to its max_time "
+                "with films of micrometres still creeping, long after the "
+                "deposit is final (docs/sensitivity.md)."
+            )
     # (57)'s lateral viscous terms, eps h/N_R d2v/dx2, against its basal drag
     # (3 / eps N_R) v/h: eps^2 / 3 of it, and thinner still at a margin.
     lateral = eps / n_r

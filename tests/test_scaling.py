@@ -424,6 +424,8 @@ def test_advise_judges_the_margins():
     assert adv.settings["fluid_viscosity"] == f.fluid_viscosity
     assert adv.settings["hydraulic_diffusivity"] == f.hydraulic_diffusivity
     assert not any("Thin margins drain faster" in w for w in adv.warnings)
+    assert any("terminal speed" in w for w in adv.warnings)
+    assert not any("terminal speed" in w for w in bulk.warnings)
     # Bulk only: the terms are dropped, with the thin-margin warning.
     assert bulk.settings["fluid_viscosity"] == 0.0
     assert bulk.settings["hydraulic_diffusivity"] == 0.0
