@@ -17,13 +17,14 @@ pore-pressure ratio ``kappa`` carried by the flow as a ratio
   comes to rest on the fan.
 * msh2021: ``kappa = 0.65``, ``phi_eff = 11.4`` degrees, chosen on this event
   (the best overlap with the observed changed cells in a sweep of ``kappa``
-  from 0.5 to 0.7). ``hydraulic_diffusivity = 1e-5`` m2/s, the middle of the
+  from 0.5 to 0.7, and still the best threat score of 0.55 to 0.70 with the
+  drainage below). ``hydraulic_diffusivity = 1e-5`` m2/s, the middle of the
   paper's range for debris-flow mixtures of sand and gravel (1e-7 to 1e-3,
   section 7), not chosen on this event: by (63) the metre-thick body
   keeps its pore pressure through the runout while films of a centimetre
   drain within seconds, regain ``phi_bed`` and stop. With D = 0 films on
-  slopes steeper than ``phi_eff`` never stop (``docs/sensitivity.md``). The
-  component's ``dry_thickness`` (1e-6 m).
+  slopes steeper than ``phi_eff`` never stop (``docs/sensitivity.md``). It
+  uses the component's ``dry_thickness`` (1e-6 m).
 
 Transporting the pore pressure itself (``--pore-pressure-transport pressure``,
 as in (59)) lets a spreading flow keep its source's pressure, so its thin
