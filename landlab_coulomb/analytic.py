@@ -4,8 +4,9 @@ The functions here evaluate the analytical solutions of Iverson & Denlinger
 (2001), *Flow of variably fluidized granular masses across three-dimensional
 terrain, 1. Coulomb mixture theory*, JGR 106(B1), and a few classical
 benchmarks for the same depth-averaged equations (Ritter's dam break, the
-Mangeney et al. (2000) frictional dam break and the Savage & Hutter (1989)
-parabolic cap). Equation numbers such as "(46)" refer to the paper.
+Mangeney et al. (2000) frictional dam break, the Savage & Hutter (1989)
+parabolic cap and Thacker's (1981) oscillation in a paraboloid bowl).
+Equation numbers such as "(46)" refer to the paper.
 
 Conventions
 -----------
@@ -51,6 +52,7 @@ __all__ = [
     "savage_hutter_cap_half_length",
     "savage_hutter_cap_profile",
     "savage_hutter_cap_validity",
+    "thacker_planar_bowl",
     "theta_parameter",
     "translational_velocity",
     "voellmy_slab_velocity",
@@ -1337,3 +1339,61 @@ def savage_hutter_cap_validity(
         G,
     )
     return _out(np.tan(theta) - np.tan(delta) > 2.0 * K * H0 / L0)
+
+
+def thacker_planar_bowl(x, y, t, radius=1.0, depth=0.1, amplitude=0.5, g=G):
+    """Thacker's (1981) planar oscillation in a frictionless paraboloid bowl.
+
+    An exact solution of the classical shallow-water equations (no terrain
+    metric: ``CoulombMixtureFlow(..., terrain_metric=False)``) on the bed
+    ``b = -depth (1 - r^2 / radius^2)``: a tilted free surface whose water
+    body translates round the bowl with period ``2 pi / omega``, ``omega =
+    sqrt(2 g depth) / radius``, at the uniform velocity ``(-amplitude omega
+    sin(omega t), amplitude omega cos(omega t))``, with vertical depth
+
+        H = max(0, amplitude depth / radius^2 (2 x cos(omega t) + 2 y
+            sin(omega t) - amplitude) - b).
+
+    Parameters
+    ----------
+    x, y : array of float
+        Horizontal coordinates (m) from the bowl's centre.
+    t : float
+        Time (s).
+    radius, depth, amplitude : float, optional
+        ``a``, ``h0`` and ``sigma`` (m, > 0) of Thacker's solution.
+    g : float, optional
+        m/s2.
+
+    Returns
+    -------
+    tuple of arrays
+        ``(H, u, v, b)``: depth (m), velocity (m/s; 0 where dry) and bed (m).
+
+    Examples
+    --------
+    At t = 0 the body sits at x > 0 and moves in +y; at the centre the depth
+    is ``depth - amplitude^2 depth / radius^2``:
+
+    >>> h, u, v, b = thacker_planar_bowl(0.0, 0.0, 0.0)
+    >>> round(float(h), 12), round(float(v), 6)  # v = amplitude omega
+    (0.075, 0.700237)
+    """
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    a = float(_check("radius", radius, 0.0, lo_open=True))
+    h0 = float(_check("depth", depth, 0.0, lo_open=True))
+    sigma = float(_check("amplitude", amplitude, 0.0, lo_open=True))
+    omega = math.sqrt(2.0 * g * h0) / a
+    bed = -h0 * (1.0 - (x * x + y * y) / (a * a))
+    surface = (
+        sigma
+        * h0
+        / (a * a)
+        * (2.0 * x * math.cos(omega * t) + 2.0 * y * math.sin(omega * t) - sigma)
+    )
+    h = np.maximum(0.0, surface - bed)
+    wet = h > 0.0
+    u = np.where(wet, -sigma * omega * math.sin(omega * t), 0.0)
+    v = np.where(wet, sigma * omega * math.cos(omega * t), 0.0)
+    return _out(h), _out(u), _out(v), _out(bed)

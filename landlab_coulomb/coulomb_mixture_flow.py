@@ -180,6 +180,15 @@ class CoulombMixtureFlow(Component):
     turbulence_coefficient : float, optional
         Voellmy's ``xi`` (m/s2, > 0) of ``basal_rheology="voellmy"``, unused
         otherwise; a smaller ``xi`` resists more.
+    terrain_metric : bool, optional
+        The 3-D terrain formulation of the paper (default): ``g_0 = g / (1 +
+        grad(b) . grad(eta))``, friction on the bed-normal stress, the bed
+        metric in the lateral stresses, the curvature of (31b). ``False``
+        solves the classical shallow-water equations on the horizontal plane
+        instead: ``g_0 = g``, ``cos(theta) = 1``, no metric and no curvature,
+        with the bed only in the gravity force ``-g H grad(b)``. For
+        comparisons with classical solutions such as Thacker's bowl
+        (``docs/decisions/classical-equations.md``), not for real terrain.
 
     Examples
     --------
@@ -348,6 +357,7 @@ class CoulombMixtureFlow(Component):
         backend="numba-cpu",
         basal_rheology="coulomb",
         turbulence_coefficient=500.0,
+        terrain_metric=True,
     ):
         super().__init__(grid)
         if not isinstance(grid, RasterModelGrid):
@@ -401,6 +411,7 @@ class CoulombMixtureFlow(Component):
             raise ValueError(f"order: must be one of (1, 2), not {order!r}")
         check_choice(order, "order", (1, 2))
         curvature = checked_flag(curvature, "curvature")
+        terrain_metric = checked_flag(terrain_metric, "terrain_metric")
         check_choice(basal_rheology, "basal_rheology", tuple(RHEOLOGIES))
         turbulence_coefficient = checked_number(
             turbulence_coefficient, "turbulence_coefficient", "(0, inf) m/s2",
@@ -443,6 +454,7 @@ class CoulombMixtureFlow(Component):
             cfl,
             internal_stress=coulomb,
             backend=backend,
+            terrain_metric=terrain_metric,
         )
         stepper = self._stepper
         interior = np.zeros(self._shape, dtype=bool)

@@ -18,10 +18,15 @@ import numpy as np
 FlowState = namedtuple("FlowState", "thickness x_velocity y_velocity scalars")
 
 #: Bed gradient (``b_x``, ``b_y``), Hessian (``b_xx``, ``b_yy``, ``b_xy``) and
-#: ``cos(theta)`` at nodes.
+#: ``cos(theta)`` at nodes: the terrain metric every term reads; and the bed
+#: gradient that drives mass arriving in a dry cell (``gravity_slope_x``,
+#: ``gravity_slope_y``), the same arrays as ``slope_x``, ``slope_y`` unless the
+#: metric is switched off (:func:`metric_free_geometry`).
 BedGeometry = namedtuple(
     "BedGeometry",
-    "slope_x slope_y curvature_xx curvature_yy curvature_xy cos_theta",
+    "slope_x slope_y curvature_xx curvature_yy curvature_xy cos_theta "
+    "gravity_slope_x gravity_slope_y",
+    defaults=(None, None),
 )
 
 #: Limited differences per cell for the MUSCL reconstruction, ``(2, nrows,
@@ -70,7 +75,24 @@ def zeros_state(shape, scalar_count):
 
 def zeros_bed_geometry(shape):
     """A flat :class:`BedGeometry` (``cos(theta) = 1``)."""
-    return BedGeometry(*(np.zeros(shape) for _ in range(5)), np.ones(shape))
+    slope_x, slope_y = np.zeros(shape), np.zeros(shape)
+    return BedGeometry(
+        slope_x, slope_y, *(np.zeros(shape) for _ in range(3)), np.ones(shape),
+        slope_x, slope_y,
+    )  # fmt: skip
+
+
+def metric_free_geometry(gradient):
+    """The :class:`BedGeometry` of the classical shallow-water equations on the
+    bed of ``gradient`` (a :class:`BedGeometry` that the bed's gradient is
+    written into): every term reads a flat bed (no metric, ``cos(theta) = 1``,
+    no curvature), and only the gravity of arriving mass reads the bed's slope
+    (``docs/decisions/classical-equations.md``)."""
+    shape = gradient.slope_x.shape
+    return BedGeometry(
+        *(np.zeros(shape) for _ in range(5)), np.ones(shape),
+        gradient.slope_x, gradient.slope_y,
+    )  # fmt: skip
 
 
 def zeros_slopes(shape, scalar_count):

@@ -31,6 +31,7 @@ from .state import (
     CellCoefficients,
     FlowState,
     RunningMaxima,
+    metric_free_geometry,
     new_stress_memory,
     no_sources,
     zeros_bed_geometry,
@@ -60,8 +61,9 @@ class SSPRK2Stepper:
     """
 
     def __init__(
-        self, kinds, parameters, materials, cfl, internal_stress, backend="numba-cpu"
-    ):
+        self, kinds, parameters, materials, cfl, internal_stress, backend="numba-cpu",
+        terrain_metric=True,
+    ):  # fmt: skip
         shape = kinds.shape
         self.shape = shape
         self.kinds = kinds
@@ -75,7 +77,14 @@ class SSPRK2Stepper:
         self.sources = no_sources()
         self.source_box = (0, 0, 0, 0)
 
-        self.geometry = zeros_bed_geometry(shape)
+        # The bed's gradient is written into bed_gradient; with the terrain
+        # metric that is the geometry every term reads.
+        self.bed_gradient = zeros_bed_geometry(shape)
+        self.geometry = (
+            self.bed_gradient
+            if terrain_metric
+            else metric_free_geometry(self.bed_gradient)
+        )
         self.coefficients = CellCoefficients(
             np.full(shape, parameters.gravity), np.zeros(shape), np.zeros(shape)
         )
@@ -179,7 +188,7 @@ class SSPRK2Stepper:
     def update_geometry(self, region):
         p = self.parameters
         self.backend.bed_geometry(
-            self.bed, self.kinds, p.dx, p.dy, region, self.geometry
+            self.bed, self.kinds, p.dx, p.dy, region, self.bed_gradient
         )
 
     def prepare(self, state, region):

@@ -216,6 +216,7 @@ BAD_PARAMETERS = [
     ("turbulence_coefficient", float("inf")),
     ("turbulence_coefficient", float("nan")),
     ("turbulence_coefficient", "500"),
+    ("terrain_metric", "no"),
 ]
 
 
@@ -324,9 +325,11 @@ def test_non_raster_grid_raises():
         {"earth_pressure": "coulomb", "fluid_viscosity": 0.1},
         {"earth_pressure": "hydrostatic", "fluid_viscosity": 0.1},
         {"earth_pressure": "coulomb", "basal_rheology": "voellmy"},
+        {"earth_pressure": "coulomb", "terrain_metric": False,
+         "hydraulic_diffusivity": 1e-4, "fluid_viscosity": 0.1},
     ],
     ids=["coulomb", "explicit-switch", "diffusivity", "viscosity",
-         "hydrostatic-viscosity", "voellmy"],
+         "hydrostatic-viscosity", "voellmy", "classical"],
 )  # fmt: skip
 def test_every_option_steps_and_conserves_volume(kwargs):
     grid = _wet_grid()

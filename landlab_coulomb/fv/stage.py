@@ -167,11 +167,11 @@ def explicit_update(
                 parameters.order, g0, h_in, h_inner,
                 reconstructed_bed_slope(
                     h_in, slopes.free_surface[0, r, c], slopes.thickness[0, r, c],
-                    geometry.slope_x[r, c], dx, dry,
+                    geometry.gravity_slope_x[r, c], dx, dry,
                 ),
                 reconstructed_bed_slope(
                     h_in, slopes.free_surface[1, r, c], slopes.thickness[1, r, c],
-                    geometry.slope_y[r, c], dy, dry,
+                    geometry.gravity_slope_y[r, c], dy, dry,
                 ),
                 dry,
             )  # fmt: skip

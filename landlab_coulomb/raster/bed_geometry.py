@@ -84,7 +84,13 @@ def bed_geometry(bed, kinds, dx, dy, region, geometry):
     r0, r1, c0, c1 = region
     # Unpacked before the parallel loop: numba loses writes made through a
     # tuple's arrays inside prange (docs/decisions/named-state.md).
-    bed_dx, bed_dy, bed_dxx, bed_dyy, bed_dxy, cos_theta = geometry
+    bed_dx, bed_dy = geometry.slope_x, geometry.slope_y
+    bed_dxx, bed_dyy, bed_dxy = (
+        geometry.curvature_xx,
+        geometry.curvature_yy,
+        geometry.curvature_xy,
+    )
+    cos_theta = geometry.cos_theta
     for r in prange(r0, r1):
         for c in range(c0, c1):
             if kinds[r, c] == CLOSED:
