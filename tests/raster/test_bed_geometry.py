@@ -25,7 +25,7 @@ def _geometry(bed, kinds, dx, dy):
     shape = bed.shape
     out = BedGeometry(*(np.full(shape, np.nan) for _ in range(6)))
     bed_geometry(bed, kinds, dx, dy, (0, shape[0], 0, shape[1]), out)
-    return out
+    return out[:6]  # the gradient, Hessian and cos(theta) it writes
 
 
 def test_bed_geometry_quadratic_exact():
