@@ -30,6 +30,8 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
+import numpy as np
+
 RESULTS = Path(__file__).resolve().parent / "results"
 THRESHOLD = 0.1  # m, in every map
 
@@ -58,8 +60,6 @@ def _one_thread():
 def one_run(parameters, max_time):
     """Run msh2021 with ``parameters``; return its record, its score and what
     is still moving at the end (cells, m3, m/s)."""
-    import numpy as np
-
     from landlab_coulomb import CoulombMixtureFlow
     from landlab_coulomb.cli import run_to_rest
     from landlab_coulomb.scenes import msh2021
@@ -117,14 +117,17 @@ def mass_wasting_runout_score():
     return {"score": score.as_dict(), "wall_time": wall}
 
 
-def _json_ready(value):
-    """``value`` with NaN (not at rest, not defined) written as null."""
+def json_ready(value):
+    """``value`` with NaN (not at rest, not defined) written as null and
+    numpy booleans as booleans."""
     if isinstance(value, dict):
-        return {k: _json_ready(v) for k, v in value.items()}
+        return {k: json_ready(v) for k, v in value.items()}
     if isinstance(value, list):
-        return [_json_ready(v) for v in value]
+        return [json_ready(v) for v in value]
     if isinstance(value, float) and not math.isfinite(value):
         return None
+    if isinstance(value, np.bool_):
+        return bool(value)
     return value
 
 
@@ -229,7 +232,7 @@ def main(argv=None):
         "runs": results,
     }
     (RESULTS / "msh2021_sensitivity.json").write_text(
-        json.dumps(_json_ready(out), indent=1)
+        json.dumps(json_ready(out), indent=1)
     )
     plot(results, reference, RESULTS / "msh2021_sensitivity.png")
     print(f"wrote {RESULTS / 'msh2021_sensitivity.json'} and .png")

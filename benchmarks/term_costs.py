@@ -40,6 +40,7 @@ from pathlib import Path
 os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
+from msh2021_sensitivity import json_ready  # noqa: E402
 
 from landlab_coulomb import CoulombMixtureFlow  # noqa: E402
 from landlab_coulomb.cli import DEMO_DEFAULTS, MSH2021_DEFAULTS  # noqa: E402
@@ -161,18 +162,6 @@ def measure(scene, repeats):
     return {"rows": rows, "advice": scene_advice(scene, release)}
 
 
-def _json_ready(value):
-    if isinstance(value, dict):
-        return {k: _json_ready(v) for k, v in value.items()}
-    if isinstance(value, list):
-        return [_json_ready(v) for v in value]
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if isinstance(value, np.bool_):
-        return bool(value)
-    return value
-
-
 def plot(results, path):
     import matplotlib
 
@@ -219,7 +208,7 @@ def main(argv=None):
         "footprint_threshold": FOOTPRINT,
         "scenes": results,
     }
-    (RESULTS / "term_costs.json").write_text(json.dumps(_json_ready(out), indent=1))
+    (RESULTS / "term_costs.json").write_text(json.dumps(json_ready(out), indent=1))
     plot(results, RESULTS / "term_costs.png")
     print(f"wrote {RESULTS / 'term_costs.json'} and .png")
 

@@ -34,10 +34,10 @@ from pathlib import Path
 os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
-from landlab import RasterModelGrid  # noqa: E402
 
 from landlab_coulomb import CoulombMixtureFlow  # noqa: E402
 from landlab_coulomb.analytic import G, thacker_planar_bowl  # noqa: E402
+from landlab_coulomb.scenes import thacker_bowl  # noqa: E402
 
 RESULTS = Path(__file__).resolve().parent / "results"
 CELLS = (50, 100, 200)
@@ -52,16 +52,8 @@ REFERENCES = (
 def run(cells, terrain_metric):
     """One period at ``cells``^2: (relative L1, relative volume error, CPU s,
     sub-steps)."""
-    dx = 4.0 / cells
-    grid = RasterModelGrid(
-        (cells + 2, cells + 2), xy_spacing=dx, xy_of_lower_left=(-2 - dx, -2 - dx)
-    )
+    grid = thacker_bowl(cells)
     x, y = grid.x_of_node, grid.y_of_node
-    h, u, v, bed = thacker_planar_bowl(x, y, 0.0)
-    grid.add_field("topographic__elevation", bed, at="node")
-    grid.add_field("mass_flow__thickness", h, at="node")
-    grid.add_field("mass_flow__x_velocity", u, at="node")
-    grid.add_field("mass_flow__y_velocity", v, at="node")
     flow = CoulombMixtureFlow(
         grid, bed_friction_angle=0.0, earth_pressure="hydrostatic",
         curvature=False, lateral_viscous_stress=False,

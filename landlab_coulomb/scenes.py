@@ -21,7 +21,13 @@ from landlab import RasterModelGrid
 from landlab.io import esri_ascii
 from scipy.ndimage import distance_transform_edt
 
-__all__ = ["find_data_dir", "msh2021", "savage_hutter_band", "synthetic_valley"]
+__all__ = [
+    "find_data_dir",
+    "msh2021",
+    "savage_hutter_band",
+    "synthetic_valley",
+    "thacker_bowl",
+]
 
 #: Environment variable naming a data folder (the one that holds ``msh2021/``).
 DATA_ENV_VAR = "LANDLAB_COULOMB_DATA"
@@ -499,3 +505,33 @@ def savage_hutter_band(
     normal[np.abs(across) > half_width] = 0.0
     grid.add_field("mass_flow__thickness", normal / cos_slope, at="node", units="m")
     return grid, along, across
+
+
+def thacker_bowl(cells=100):
+    """Thacker's (1981) planar oscillation at ``t = 0`` on ``[-2, 2]^2``.
+
+    The paraboloid bowl of :func:`landlab_coulomb.analytic.thacker_planar_bowl`
+    (a = 1, h0 = 0.1, sigma = 0.5), ``cells`` by ``cells`` core cells with a
+    ring of closed-boundary nodes around them, holding
+    ``topographic__elevation``, ``mass_flow__thickness`` and both velocity
+    fields. Its exact solution is the classical equations'
+    (``terrain_metric=False``), with no friction.
+
+    Examples
+    --------
+    >>> grid = thacker_bowl(50)
+    >>> grid.shape, round(float(grid.dx), 3)
+    ((52, 52), 0.08)
+    """
+    from .analytic import thacker_planar_bowl
+
+    dx = 4.0 / cells
+    grid = RasterModelGrid(
+        (cells + 2, cells + 2), xy_spacing=dx, xy_of_lower_left=(-2 - dx, -2 - dx)
+    )
+    h, u, v, bed = thacker_planar_bowl(grid.x_of_node, grid.y_of_node, 0.0)
+    grid.add_field("topographic__elevation", bed, at="node")
+    grid.add_field("mass_flow__thickness", h, at="node")
+    grid.add_field("mass_flow__x_velocity", u, at="node")
+    grid.add_field("mass_flow__y_velocity", v, at="node")
+    return grid

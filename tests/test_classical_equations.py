@@ -10,22 +10,15 @@ from landlab import RasterModelGrid
 
 from landlab_coulomb import CoulombMixtureFlow
 from landlab_coulomb.analytic import G, thacker_planar_bowl
+from landlab_coulomb.scenes import thacker_bowl
 
 
 def _bowl_error(cells, terrain_metric):
     """Thacker's planar bowl (a = 1, h0 = 0.1, sigma = 0.5) on [-2, 2]^2 over
     one period: ``(relative L1 error of H, relative volume error)``, the L1
     error ``sum |H - H_exact| / sum H_exact`` over the core cells."""
-    dx = 4.0 / cells
-    grid = RasterModelGrid(
-        (cells + 2, cells + 2), xy_spacing=dx, xy_of_lower_left=(-2 - dx, -2 - dx)
-    )
+    grid = thacker_bowl(cells)
     x, y = grid.x_of_node, grid.y_of_node
-    h, u, v, bed = thacker_planar_bowl(x, y, 0.0)
-    grid.add_field("topographic__elevation", bed, at="node")
-    grid.add_field("mass_flow__thickness", h, at="node")
-    grid.add_field("mass_flow__x_velocity", u, at="node")
-    grid.add_field("mass_flow__y_velocity", v, at="node")
     flow = CoulombMixtureFlow(
         grid, bed_friction_angle=0.0, earth_pressure="hydrostatic",
         curvature=False, lateral_viscous_stress=False,

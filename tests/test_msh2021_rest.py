@@ -40,21 +40,27 @@ def test_msh2021_comes_to_rest(closure):
     assert abs(flow.volume + flow.outflow_volume - volume) <= 1e-9 * volume
 
 
-def _run_to_rest(dry_thickness):
-    """msh2021, every default but ``dry_thickness``: ``(flow, footprint,
-    speed / bound)``, the footprint the cells left thicker than 0.1 m and the
-    bound sqrt(2 g (eta_max - b)) + 2 sqrt(g H_max) of the reliability issue,
-    from the highest initial free surface eta_max and the largest initial
-    thickness."""
+def _scene_and_speed_bound():
+    """The msh2021 grid and, per node, the speed bound sqrt(2 g (eta_max -
+    b)) + 2 sqrt(g H_max) of the reliability issue, from the highest initial
+    free surface eta_max and the largest initial thickness."""
     scene = msh2021_or_skip()
     grid = scene[0] if isinstance(scene, tuple) else scene
-    bed = grid.at_node["topographic__elevation"].copy()
+    bed = grid.at_node["topographic__elevation"]
     thickness = grid.at_node["mass_flow__thickness"]
     highest = (bed + thickness)[thickness > 0.0].max()
     g = 9.80665
     bound = np.sqrt(2.0 * g * np.maximum(highest - bed, 0.0)) + 2.0 * np.sqrt(
         g * thickness.max()
     )
+    return grid, bound
+
+
+def _run_to_rest(dry_thickness):
+    """msh2021, every default but ``dry_thickness``: ``(flow, footprint,
+    speed / bound)``, the footprint the cells left thicker than 0.1 m."""
+    grid, bound = _scene_and_speed_bound()
+    thickness = grid.at_node["mass_flow__thickness"]
     flow = CoulombMixtureFlow(grid, dry_thickness=dry_thickness)
     flow.run_until_rest(400.0)
     ratio = grid.at_node["mass_flow__max_speed"] / bound
@@ -89,15 +95,9 @@ def test_msh2021_command_defaults_come_to_rest():
     moved their mass, ``docs/decisions/face-velocity-of-thin-cells.md``)."""
     from landlab_coulomb.cli import MSH2021_DEFAULTS
 
-    scene = msh2021_or_skip()
-    grid = scene[0] if isinstance(scene, tuple) else scene
-    bed = grid.at_node["topographic__elevation"].copy()
+    grid, bound = _scene_and_speed_bound()
     thickness = grid.at_node["mass_flow__thickness"]
-    highest = (bed + thickness)[thickness > 0.0].max()
     g = 9.80665
-    bound = np.sqrt(2.0 * g * np.maximum(highest - bed, 0.0)) + 2.0 * np.sqrt(
-        g * thickness.max()
-    )
     parameters = {k: v for k, v in MSH2021_DEFAULTS.items() if k != "max_time"}
     kappa = parameters["pore_pressure_ratio"]
     flow = CoulombMixtureFlow(grid, **parameters)
