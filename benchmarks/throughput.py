@@ -68,6 +68,66 @@ def slide_scene(n, spacing=2.0):
     return grid
 
 
+def valley_scene(azimuth, length=3000.0, spacing=10.0):
+    """A straight 15 degree valley ``length`` m long whose axis lies at
+    ``azimuth`` degrees to the grid's x axis, with a 5 m deep release 200 m below
+    its head (run with a 10 degree bed friction angle, so that it flows): the
+    same flow on rasters aligned with it (0) or across it (45)."""
+    a = np.radians(azimuth)
+    along, across = np.array([np.cos(a), np.sin(a)]), np.array([-np.sin(a), np.cos(a)])
+    margin = 200.0
+    extent = np.abs(length * along) + 2.0 * margin
+    extent[1] = max(extent[1], 400.0)
+    shape = tuple(int(e / spacing) + 1 for e in extent[::-1])
+    grid = RasterModelGrid(shape, xy_spacing=spacing)
+    head = np.array([margin, margin if azimuth else 0.5 * extent[1]])
+    x, y = grid.x_of_node - head[0], grid.y_of_node - head[1]
+    s, n = x * along[0] + y * along[1], x * across[0] + y * across[1]
+    bed = -np.tan(np.radians(15.0)) * s + 0.3 * np.abs(n)
+    r = np.hypot(s - 200.0, n)
+    grid.add_field("topographic__elevation", bed, at="node")
+    grid.add_field(
+        "mass_flow__thickness", np.where(r < 60.0, 5.0 * (1.0 - (r / 60.0) ** 2), 0.0),
+        at="node",
+    )  # fmt: skip
+    return grid
+
+
+def measure_orientation_ratio(repeats, duration):
+    """Median wall time of the same valley flow for ``duration`` s with the
+    raster aligned with the valley and at 45 degrees to it, per closure; and the
+    wet-cell updates each made (the work a wet-cell list would do)."""
+    out = {}
+    for earth_pressure in ("hydrostatic", "coulomb"):
+        walls = {0: [], 45: []}
+        updates = {}
+        for _ in range(repeats):
+            for azimuth in walls:
+                grid = valley_scene(azimuth)
+                flow = CoulombMixtureFlow(
+                    grid, bed_friction_angle=10.0, earth_pressure=earth_pressure
+                )
+                flow.run_one_step(0.01)  # compiled, and not timed
+                wet_updates = 0
+                start = time.perf_counter()
+                while flow.time < duration:
+                    before = flow.substep_count
+                    flow.run_one_step(1.0)
+                    wet = np.count_nonzero(grid.at_node["mass_flow__thickness"] > 0)
+                    wet_updates += int(wet) * (flow.substep_count - before)
+                walls[azimuth].append(time.perf_counter() - start)
+                updates[azimuth] = wet_updates
+        medians = {a: statistics.median(w) for a, w in walls.items()}
+        out[earth_pressure] = {
+            "median_wall_s": {str(a): m for a, m in medians.items()},
+            "samples_wall_s": {str(a): w for a, w in walls.items()},
+            "wet_cell_updates": {str(a): u for a, u in updates.items()},
+            "ratio_45_over_aligned": medians[45] / medians[0],
+            "wet_update_ratio_45_over_aligned": updates[45] / updates[0],
+        }
+    return {"simulated_seconds": duration, "closures": out}
+
+
 def time_steps(flow, steps):
     """Wall time of `steps` calls of run_one_step with the component's own step."""
     dt = flow.calc_time_step()
@@ -76,6 +136,11 @@ def time_steps(flow, steps):
         flow.run_one_step(0.999 * dt)
     return time.perf_counter() - start
 
+
+#: Below the bed's mean slope (0.05) with room to spare: with 5 degrees the
+#: Coulomb closure's layer is held at rest within 0.5 s (transverse shear and
+#: friction together), and a sub-step at rest is no measure of throughput.
+BED_FRICTION_ANGLE = 1.0
 
 # (name, earth_pressure, order): the hydrostatic closure at both orders, and the
 # default Coulomb closure (k_act/pass and transverse shear) at order 2.
@@ -93,7 +158,10 @@ def measure_throughput(n, repeats, steps):
     for name, earth_pressure, order in CONFIGURATIONS:
         grid = wet_scene(n)
         flow = CoulombMixtureFlow(
-            grid, bed_friction_angle=5.0, earth_pressure=earth_pressure, order=order
+            grid,
+            bed_friction_angle=BED_FRICTION_ANGLE,
+            earth_pressure=earth_pressure,
+            order=order,
         )
         flow.run_one_step(0.05)  # compile and leave the release transient
         flows[name] = (grid, flow)

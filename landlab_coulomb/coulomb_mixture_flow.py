@@ -31,6 +31,7 @@ from .physics.basal_rheology import RHEOLOGIES
 from .physics.gravity import static_normal_stress
 from .physics.lateral_viscosity import kinematic_viscosity
 from .physics.pore_pressure import drained_fraction
+from .raster import field_scan
 from .raster.neighbours import CLOSED, CORE, node_kinds
 from .stepper import SSPRK2Stepper
 
@@ -731,35 +732,52 @@ class CoulombMixtureFlow(Component):
                 raise ValueError(
                     f"{name}: must be writeable (the component updates it)"
                 )
-        core = self._kinds.reshape(-1) == CORE
-        usable = self._kinds.reshape(-1) != CLOSED
-        z = at_node["topographic__elevation"]
-        if not np.all(np.isfinite(z[usable])):
+        found = self._scan_fields()
+        if found[field_scan.BAD_BED]:
             raise ValueError(
                 "topographic__elevation: must be finite on every node that is not "
                 "closed"
             )
-        h = at_node["mass_flow__thickness"]
-        if not np.all(np.isfinite(h[core])) or np.any(h[core] < 0.0):
+        if found[field_scan.BAD_THICKNESS]:
             raise ValueError(
                 "mass_flow__thickness: must be finite and in [0, inf) on core nodes"
             )
-        for name in ("mass_flow__x_velocity", "mass_flow__y_velocity"):
-            if name not in at_node:
-                continue
-            values = at_node[name][core]
-            if not np.all(np.isfinite(values)) or np.any(abs(values) > MAX_SPEED):
+        for name, bad in (
+            ("mass_flow__x_velocity", field_scan.BAD_X_VELOCITY),
+            ("mass_flow__y_velocity", field_scan.BAD_Y_VELOCITY),
+        ):
+            if found[bad]:
                 raise ValueError(
                     f"{name}: must be finite and in [-{MAX_SPEED:g}, {MAX_SPEED:g}] "
                     "m/s on core nodes (faster than any gravity flow on Earth)"
                 )
-        for name in ("mass_flow__basal_pore_pressure", _AGE_FIELD):
-            if name in at_node:
-                values = at_node[name][core]
-                if not np.all(np.isfinite(values)) or np.any(values < 0.0):
-                    raise ValueError(
-                        f"{name}: must be finite and in [0, inf) on core nodes"
-                    )
+        for name, bad in (
+            ("mass_flow__basal_pore_pressure", field_scan.BAD_PRESSURE),
+            (_AGE_FIELD, field_scan.BAD_AGE),
+        ):
+            if found[bad]:
+                raise ValueError(
+                    f"{name}: must be finite and in [0, inf) on core nodes"
+                )
+        return found
+
+    def _scan_fields(self):
+        """:func:`~landlab_coulomb.raster.field_scan.scan_fields` on the grid's
+        fields as they are now, against what the component last wrote."""
+        at_node = self._grid.at_node
+
+        def plane(name):
+            if name not in at_node:
+                return field_scan.ABSENT
+            return at_node[name].reshape(self._shape)
+
+        return field_scan.scan_fields(
+            self._kinds, plane("topographic__elevation"),
+            plane("mass_flow__thickness"), plane("mass_flow__x_velocity"),
+            plane("mass_flow__y_velocity"), plane("mass_flow__basal_pore_pressure"),
+            plane(_AGE_FIELD), self._written_bed, self._written_thickness,
+            self._written_pressure, MAX_SPEED,
+        )  # fmt: skip
 
     def _allocate(self):
         shape = self._shape
@@ -791,11 +809,18 @@ class CoulombMixtureFlow(Component):
         if self._stepper.looped:
             self._stepper.copy_to_ghosts(self._bed, *views[:3])
 
-    def _remember_fields(self):
-        """Keep what the component wrote, to tell the user's edits between calls."""
+    def _remember_fields(self, box=None):
+        """Keep what the component wrote, to tell the user's edits between
+        calls: in ``box`` (the cells a call updated) or everywhere (None)."""
         at_node = self._grid.at_node
-        self._written_thickness[:] = self._stepper.thickness
-        self._written_bed[:] = at_node["topographic__elevation"].reshape(self._shape)
+        nrows, ncols = self._shape
+        r0, r1, c0, c1 = (0, nrows, 0, ncols) if box is None else box
+        window = (slice(r0, r1), slice(c0, c1))
+        self._written_thickness[window] = self._stepper.thickness[window]
+        if box is None:
+            self._written_bed[:] = at_node["topographic__elevation"].reshape(
+                self._shape
+            )
 
     def _read_pore_pressure(self, cells, edited):
         """The transported pore-pressure state of ``cells`` from the fields.
@@ -912,28 +937,26 @@ class CoulombMixtureFlow(Component):
         """Check and re-read the grid's fields: users may change them between
         calls. Local edits stay local: only the cells whose thickness or pore
         pressure changed get a new pore-pressure state."""
-        self._check_fields()
+        found = self._check_fields()
         stepper = self._stepper
         self._bind_fields()
-        at_node = self._grid.at_node
-        pressure = at_node["mass_flow__basal_pore_pressure"].reshape(self._shape)
-        core = self._kinds == CORE
-        edited = core & (pressure != self._written_pressure)
-        cells = edited | (core & (stepper.thickness != self._written_thickness))
-        topography = at_node["topographic__elevation"].reshape(self._shape)
-        if (
-            np.any(cells)
-            or not np.array_equal(topography, self._written_bed)
-            or np.any(stepper.x_velocity[core] != 0.0)
-            or np.any(stepper.y_velocity[core] != 0.0)
-        ):
+        changed = (
+            found[field_scan.PRESSURE_EDITED] or found[field_scan.THICKNESS_EDITED]
+        )
+        if changed or found[field_scan.BED_EDITED] or found[field_scan.MOVING]:
             stepper.is_at_rest = False
-        if np.any(cells):
+        if changed:
+            at_node = self._grid.at_node
+            pressure = at_node["mass_flow__basal_pore_pressure"].reshape(self._shape)
+            core = self._kinds == CORE
+            edited = core & (pressure != self._written_pressure)
+            cells = edited | (core & (stepper.thickness != self._written_thickness))
             self._read_pore_pressure(cells, edited)
             self._written_pressure[:] = pressure
         if stepper.looped:
             stepper.copy_to_ghosts(stepper.scalars)
         stepper.find_wet_box()
+        return changed or found[field_scan.BED_EDITED]
 
     def _static_normal_stress(self):
         """sigma_0 = rho g_0 H on every node (Pa), from the current fields."""
@@ -949,13 +972,15 @@ class CoulombMixtureFlow(Component):
         )  # fmt: skip
 
     def _advance(self, duration, stop_at_rest):
-        self._sync_from_fields()
+        edited = self._sync_from_fields()
         if self._parameters.order == 1 and not self._warned_coarse:
             self._warn_if_too_coarse_for_order_one()
         elapsed, touched = self._stepper.advance(duration, stop_at_rest)
         self._write_pore_pressure(touched)
         self._read_back_pore_pressure(touched)
-        self._remember_fields()
+        # A call changes the thickness only where it updated; the user's edits
+        # may lie anywhere.
+        self._remember_fields(None if edited else touched)
         return elapsed
 
     def _warn_if_too_coarse_for_order_one(self):

@@ -109,9 +109,13 @@ def zeros_faces(shape, scalar_count):
 
 
 def new_stress_memory(shape):
-    """No forces yet, and no active set (2)."""
+    """No forces yet, and no active set (2). The active sets hold -1, 0, 1 or
+    2, so one byte each keeps them exactly."""
     return StressMemory(
-        np.zeros(shape), np.zeros(shape), np.full(shape, 2.0), np.full(shape, 2.0)
+        np.zeros(shape),
+        np.zeros(shape),
+        np.full(shape, 2, dtype=np.int8),
+        np.full(shape, 2, dtype=np.int8),
     )
 
 
