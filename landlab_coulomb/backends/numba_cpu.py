@@ -37,10 +37,15 @@ class NumbaCPU:
         """Earth pressure (24)/(25) on the velocity component normal to the
         faces of ``direction``, its bed-metric part on the other component
         added to ``cross`` (one array per component); returns the unsettled
-        chains."""
+        chains.
+
+        The normal pass does not read the frame extension, but it is handed
+        the shear's array so that both passes share one compiled kernel (None
+        would compile a second one, half a minute of a cold start).
+        """
         return _pass(
             direction, False, state_out, coefficients, kinds, materials, geometry,
-            memory, parameters, dt, region, cross,
+            memory, parameters, dt, region, cross, self._scratch(state_out)[1],
         )  # fmt: skip
 
     def transverse_shear_pass(
@@ -58,6 +63,15 @@ class NumbaCPU:
             memory, parameters, dt, region, cross, extension,
         )  # fmt: skip
 
+    def _scratch(self, state):
+        """``(cross, extension)``: the cross-component increments and the
+        frame extension, kept between calls for the raster of ``state``."""
+        shape = state.x_velocity.shape
+        if getattr(self, "_cross", None) is None or self._cross.shape[1:] != shape:
+            self._cross = np.zeros((2, *shape))
+            self._extension = np.zeros(shape)
+        return self._cross, self._extension
+
     def internal_stresses(
         self, dt, state_in, state_out, coefficients, kinds, materials, geometry,
         memories, parameters, region,
@@ -72,11 +86,7 @@ class NumbaCPU:
         shear directions take the fall-line frame's extension from the
         velocities after earth pressure (``docs/theory.md``).
         """
-        shape = state_out.x_velocity.shape
-        if getattr(self, "_cross", None) is None or self._cross.shape[1:] != shape:
-            self._cross = np.zeros((2, *shape))
-            self._extension = np.zeros(shape)
-        cross, extension = self._cross, self._extension
+        cross, extension = self._scratch(state_out)
         unsettled = 0
         for direction in (0, 1):
             unsettled += self.earth_pressure_pass(
@@ -110,7 +120,7 @@ def _add_cross(state, cross, region):
 
 def _pass(
     direction, shear, state, coefficients, kinds, materials, geometry, memory,
-    parameters, dt, region, cross, extension=None,
+    parameters, dt, region, cross, extension,
 ):  # fmt: skip
     """:func:`internal_stress_pass` on the normal velocity component of the
     faces of ``direction``, or on the tangential one if ``shear``."""
