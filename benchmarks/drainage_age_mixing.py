@@ -57,8 +57,8 @@ def bed_pressure(stepper):
 def lambda_now(stepper):
     nrows, ncols = stepper.shape
     box = (0, nrows, 0, ncols)
-    stepper.update_geometry(box)
-    stepper.prepare(stepper.state, box)
+    stepper.update_geometry(box, stepper.all_columns)
+    stepper.prepare(stepper.state, box, stepper.all_columns)
     return stepper.coefficients.pore_pressure_ratio.copy()
 
 

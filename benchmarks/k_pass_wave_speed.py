@@ -25,21 +25,21 @@ class KPassWaveSpeed(NumbaCPU):
     """
 
     def prepare_stage(
-        self, state, bed, kinds, geometry, materials, parameters, region, slopes,
-        coefficients,
+        self, state, bed, kinds, geometry, materials, parameters, region, spans,
+        slopes, coefficients,
     ):  # fmt: skip
         materials = materials._replace(k_active=materials.k_passive)
         return prepare_stage(
-            state, bed, kinds, geometry, materials, parameters, region, slopes,
-            coefficients,
+            state, bed, kinds, geometry, materials, parameters, region, spans,
+            slopes, coefficients,
         )  # fmt: skip
 
     def basal_update(
         self, dt_project, state_in, state_out, kinds, geometry,
-        stage_coefficients, materials, parameters, region, record=None,
+        stage_coefficients, materials, parameters, region, spans, record=None,
     ):  # fmt: skip
         materials = materials._replace(k_active=materials.k_passive)
         return basal_update(
             dt_project, state_in, state_out, kinds, geometry, stage_coefficients,
-            materials, parameters, region, record,
+            materials, parameters, region, spans, record,
         )  # fmt: skip

@@ -49,7 +49,7 @@ class ExplicitFriction(NumbaCPU):
 
     def basal_update(
         self, dt_project, state_in, state_out, kinds, geometry,
-        stage_coefficients, materials, parameters, region, record=None,
+        stage_coefficients, materials, parameters, region, spans, record=None,
     ):  # fmt: skip
         window = _window(region)
         u = state_out.x_velocity
@@ -58,7 +58,7 @@ class ExplicitFriction(NumbaCPU):
         own = np.zeros((2, *u.shape))
         rate, _ = basal_update(
             dt_project, state_in, state_out, kinds, geometry, stage_coefficients,
-            materials, parameters, region, own,
+            materials, parameters, region, spans, own,
         )  # fmt: skip
         impulse, speed = own[0][window], own[1][window]
         # Wet core cells have an impulse; elsewhere keep the package's zero.
@@ -85,12 +85,12 @@ class NoStaticFaceRule(NumbaCPU):
 
     def face_fluxes(
         self, direction, state, bed, kinds, slopes, coefficients, parameters,
-        spacing, region, faces,
+        spacing, region, spans, faces,
     ):  # fmt: skip
         nudged = np.where(state.x_velocity == 0.0, 1e-300, state.x_velocity)
         face_fluxes(
             direction, state._replace(x_velocity=nudged), bed, kinds, slopes,
-            coefficients, parameters, spacing, region, faces,
+            coefficients, parameters, spacing, region, spans, faces,
         )  # fmt: skip
 
 
@@ -108,7 +108,7 @@ class DeleteThinMass(NumbaCPU):
         self.tolerance = tolerance
         self.deleted_volume_per_area = 0.0
 
-    def record_maxima(self, state, bed, kinds, dx, dy, region, maxima):
+    def record_maxima(self, state, bed, kinds, dx, dy, region, spans, maxima):
         window = _window(region)
         h = state.thickness[window]
         thin = (kinds[window] == CORE) & (h > 0.0) & (h < self.tolerance)
@@ -116,7 +116,7 @@ class DeleteThinMass(NumbaCPU):
         h[thin] = 0.0
         for array in (state.x_velocity, state.y_velocity, *state.scalars):
             array[window][thin] = 0.0
-        record_maxima(state, bed, kinds, dx, dy, region, maxima)
+        record_maxima(state, bed, kinds, dx, dy, region, spans, maxima)
 
 
 class StageCFL(NumbaCPU):
@@ -141,11 +141,11 @@ class StageCFL(NumbaCPU):
 
     def basal_update(
         self, dt_project, state_in, state_out, kinds, geometry,
-        stage_coefficients, materials, parameters, region, record=None,
+        stage_coefficients, materials, parameters, region, spans, record=None,
     ):  # fmt: skip
         rate, moving = basal_update(
             dt_project, state_in, state_out, kinds, geometry, stage_coefficients,
-            materials, parameters, region, record,
+            materials, parameters, region, spans, record,
         )  # fmt: skip
         if self._first_stage:
             self.first_stages += 1
@@ -188,7 +188,7 @@ class ExplicitDrag(NumbaCPU):
 
     def basal_drag(
         self, state, start_x_velocity, start_y_velocity, geometry, kinds,
-        parameters, dt, region,
+        parameters, dt, region, spans,
     ):  # fmt: skip
         window = _window(region)
         h = state.thickness[window] * geometry.cos_theta[window]

@@ -31,7 +31,7 @@ of ours fails. Timings are CPU seconds of one run (not medians: they are
 only indicative) on one numba thread, kernels compiled by a warm-up that is
 not counted.
 
-Run: ``NUMBA_NUM_THREADS=1 python benchmarks/stability_map.py [--quick]``.
+Run: ``python benchmarks/stability_map.py [--quick]`` (one numba thread).
 """
 
 import argparse
@@ -45,13 +45,12 @@ import warnings
 from datetime import UTC, datetime
 from pathlib import Path
 
-os.environ.setdefault("NUMBA_NUM_THREADS", "1")
-
-import cfl_wave_speed as cws  # noqa: E402
-import earth_pressure_stability as eps  # noqa: E402
-import numpy as np  # noqa: E402
-from landlab import RasterModelGrid  # noqa: E402
-from naive_variants import (  # noqa: E402
+import cfl_wave_speed as cws
+import earth_pressure_stability as eps
+import numba
+import numpy as np
+from landlab import RasterModelGrid
+from naive_variants import (
     DeleteThinMass,
     Diverged,
     ExplicitDrag,
@@ -61,11 +60,11 @@ from naive_variants import (  # noqa: E402
     StageCFL,
 )
 
-from landlab_coulomb import CoulombMixtureFlow  # noqa: E402
-from landlab_coulomb import analytic as an  # noqa: E402
-from landlab_coulomb.analytic import G, thacker_planar_bowl  # noqa: E402
-from landlab_coulomb.physics.basal_drag import drag_coefficient  # noqa: E402
-from landlab_coulomb.scenes import thacker_bowl  # noqa: E402
+from landlab_coulomb import CoulombMixtureFlow
+from landlab_coulomb import analytic as an
+from landlab_coulomb.analytic import G, thacker_planar_bowl
+from landlab_coulomb.physics.basal_drag import drag_coefficient
+from landlab_coulomb.scenes import thacker_bowl
 
 RESULTS = Path(__file__).resolve().parent / "results"
 #: Relative volume change that is round-off on these grids.
@@ -961,7 +960,7 @@ def run_map(quick=False, cases=None):
         "mode": "quick" if quick else "full",
         "machine": f"{platform.platform()}, {os.cpu_count()} cores",
         "date": datetime.now(UTC).strftime("%Y-%m-%d"),
-        "numba_threads": int(os.environ["NUMBA_NUM_THREADS"]),
+        "numba_threads": numba.get_num_threads(),
         "timings": "CPU seconds (process time) of one run, not medians, so only "
         "indicative; one numba thread, after a warm-up compile",
         "cases": {},
@@ -1008,6 +1007,7 @@ def main(argv=None):
         help="small grids and short times (the CI version)",
     )
     args = parser.parse_args(argv)
+    numba.set_num_threads(1)
     results = run_map(args.quick)
     RESULTS.mkdir(exist_ok=True)
     suffix = "_quick" if args.quick else ""

@@ -7,7 +7,9 @@ Measures, with the full scheme (no simplification):
    at order 2 with the default Coulomb closure, with 1 and 2 numba threads, and
    the Coulomb closure's cost per simulated second against hydrostatic;
 2. the wall-time ratio of one small slide on a 2048 x 2048 DEM against the same
-   slide on a 256 x 256 DEM.
+   slide on a 256 x 256 DEM;
+3. the wall-time ratio of one valley flow on a raster at 45 degrees to the
+   valley against one aligned with it (the same wet-cell count).
 
 Only ``run_one_step`` is timed: grid construction and JIT compilation are done
 before. Every figure is the median of several repeats, and the configurations
@@ -256,8 +258,10 @@ def main(argv=None):
     args = parser.parse_args(argv)
     if args.quick:
         n, repeats, steps, small, large, duration = 128, 3, 3, 128, 512, 2.0
+        valley_duration = 10.0
     else:
         n, repeats, steps, small, large, duration = 512, 5, 10, 256, 2048, 10.0
+        valley_duration = 60.0
     results = {
         "machine": platform.platform(),
         "processor": platform.processor(),
@@ -270,6 +274,8 @@ def main(argv=None):
         results[f"dem_ratio_threads{threads}"] = measure_dem_ratio(
             small, large, repeats, duration
         )
+    numba.set_num_threads(1)
+    results["orientation"] = measure_orientation_ratio(repeats, valley_duration)
     numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
     results["dem_ratio"] = results["dem_ratio_threads1"]
     t = results["throughput"]
@@ -307,6 +313,12 @@ def main(argv=None):
             f"coulomb / hydrostatic, {threads} thread(s): {cost['per_substep']:.2f} "
             f"per sub-step x {cost['substeps']:.2f} sub-steps = "
             f"{cost['per_simulated_second']:.2f} per simulated second"
+        )
+    for closure, value in results["orientation"]["closures"].items():
+        print(
+            f"valley at 45 degrees / aligned, {closure}, 1 thread: "
+            f"{value['ratio_45_over_aligned']:.2f} (wet-cell updates "
+            f"{value['wet_update_ratio_45_over_aligned']:.2f})"
         )
     for threads in (1, 2):
         ratio = results[f"dem_ratio_threads{threads}"]["ratio_large_over_small"]

@@ -711,7 +711,7 @@ class CoulombMixtureFlow(Component):
         for maximum in self._stepper.maxima:
             maximum[:] = 0.0
         nrows, ncols = self._shape
-        self._stepper.record_maxima((0, nrows, 0, ncols))
+        self._stepper.record_maxima((0, nrows, 0, ncols), self._stepper.all_columns)
 
     # -- fields -----------------------------------------------------------------
 
@@ -900,8 +900,8 @@ class CoulombMixtureFlow(Component):
         core = self._kinds[window] == CORE
         pressure = at_node["mass_flow__basal_pore_pressure"].reshape(self._shape)
         if stepper.scalar_count:
-            stepper.update_geometry(box)
-            stepper.prepare(stepper.state, box)
+            stepper.update_geometry(box, stepper.all_columns)
+            stepper.prepare(stepper.state, box, stepper.all_columns)
             coefficients = stepper.coefficients
             sigma0 = static_normal_stress(
                 self._parameters.density, coefficients.normal_gravity,
@@ -963,9 +963,9 @@ class CoulombMixtureFlow(Component):
         stepper = self._stepper
         nrows, ncols = self._shape
         box = (0, nrows, 0, ncols)
-        stepper.update_geometry(box)
+        stepper.update_geometry(box, stepper.all_columns)
         state = stepper.state._replace(scalars=stepper.scalars[:0])
-        stepper.prepare(state, box)
+        stepper.prepare(state, box, stepper.all_columns)
         return static_normal_stress(
             self._parameters.density, stepper.coefficients.normal_gravity,
             stepper.thickness,

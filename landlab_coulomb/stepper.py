@@ -26,7 +26,16 @@ from .backends import get_backend
 from .physics import lateral_viscosity
 from .physics.pore_pressure import drain_at_rest
 from .raster.neighbours import copy_planes_to_ghosts, looped_twins
-from .raster.wet_region import face_regions, grown, is_empty, union, update_region
+from .raster.wet_region import (
+    MARGIN,
+    all_columns,
+    face_regions,
+    grown,
+    is_empty,
+    row_spans,
+    union,
+    update_region,
+)
 from .state import (
     CellCoefficients,
     FlowState,
@@ -122,6 +131,12 @@ class SSPRK2Stepper:
         self.substeps = 0
         self.unsettled_projections = 0
         self.box = (0, 0, 0, 0)
+        # The columns of each row that a sub-step's cell kernels work on: those
+        # within MARGIN cells of the flow, and within one more for the slopes,
+        # the geometry and the faces (docs/decisions/wet-row-spans.md).
+        self.all_columns = all_columns(shape)
+        self.spans = self.all_columns.copy()
+        self.grown_spans = self.all_columns.copy()
 
     # -- state ------------------------------------------------------------------
 
@@ -158,6 +173,22 @@ class SSPRK2Stepper:
         """The wet bounding box, searched in ``region`` (all of the raster)."""
         region = (0, self.shape[0], 0, self.shape[1]) if region is None else region
         self.box = self.backend.wet_bounding_box(self.thickness, self.kinds, *region)
+        self.find_spans()
+
+    def find_spans(self):
+        """The row spans of the next sub-step's region; every column of it
+        where sources may wet any cell, and on a looped raster, whose flow
+        continues across the seam."""
+        region = self.region()
+        if self.looped or self.sources.active or self.thickness is None:
+            self.spans[:] = self.all_columns
+            self.grown_spans[:] = self.all_columns
+            return
+        row_spans(self.thickness, self.kinds, region, MARGIN, self.spans)
+        row_spans(
+            self.thickness, self.kinds, grown(region, self.shape), MARGIN + 1,
+            self.grown_spans,
+        )  # fmt: skip
 
     def set_sources(self, sources):
         """Add ``sources`` (a :class:`~landlab_coulomb.state.Sources`) in every
@@ -176,6 +207,7 @@ class SSPRK2Stepper:
                     int(rows.min()), int(rows.max()) + 1,
                     int(cols.min()), int(cols.max()) + 1,
                 )  # fmt: skip
+        self.find_spans()
 
     def region(self):
         """Cells updated in the next sub-step: around the wet box and the
@@ -185,18 +217,19 @@ class SSPRK2Stepper:
 
     # -- the scheme ---------------------------------------------------------------
 
-    def update_geometry(self, region):
+    def update_geometry(self, region, spans):
         p = self.parameters
         self.backend.bed_geometry(
-            self.bed, self.kinds, p.dx, p.dy, region, self.bed_gradient
+            self.bed, self.kinds, p.dx, p.dy, region, spans, self.bed_gradient
         )
 
-    def prepare(self, state, region):
-        """Slopes and cell coefficients on the region grown by one; returns the
-        largest CFL rate of ``state``."""
+    def prepare(self, state, region, spans):
+        """Slopes and cell coefficients on the region grown by one (within the
+        row ``spans`` of that grown region); returns the largest CFL rate of
+        ``state``."""
         rate = self.backend.prepare_stage(
             state, self.bed, self.kinds, self.geometry, self.materials,
-            self.parameters, grown(region, self.shape), self.slopes,
+            self.parameters, grown(region, self.shape), spans, self.slopes,
             self.coefficients,
         )  # fmt: skip
         self.copy_to_ghosts(*self.slopes, *self.coefficients)
@@ -215,8 +248,8 @@ class SSPRK2Stepper:
         region = self.region()
         if is_empty(region):
             return math.inf
-        self.update_geometry(grown(region, self.shape))
-        return self.stable_step(self.prepare(self.state, region))
+        self.update_geometry(grown(region, self.shape), self.grown_spans)
+        return self.stable_step(self.prepare(self.state, region, self.grown_spans))
 
     def stage(self, a0, a1, dt, state_in, state_out, region, last):
         """One stage; :meth:`prepare` must have run on ``state_in``. Returns
@@ -228,18 +261,19 @@ class SSPRK2Stepper:
         ):
             backend.face_fluxes(
                 direction, state_in, self.bed, self.kinds, self.slopes,
-                self.coefficients, p, spacing, faces_region, self.faces[direction],
+                self.coefficients, p, spacing, faces_region, self.spans,
+                self.faces[direction],
             )  # fmt: skip
         backend.draining_factors(
             state_in.thickness, self.kinds, self.faces[0].mass, self.faces[1].mass,
-            dt, p.dx, p.dy, region, self.factor,
+            dt, p.dx, p.dy, region, self.spans, self.grown_spans, self.factor,
         )  # fmt: skip
         self.copy_to_ghosts(self.factor)
         moved, clipped, outflow = backend.explicit_update(
             a0, a1, dt, last, self.state, state_in, state_out, self.kinds,
             self.factor, self.faces[0], self.faces[1], self.slopes,
             self.coefficients, self.stage_coefficients, self.materials,
-            self.geometry, p, self.sources, region,
+            self.geometry, p, self.sources, region, self.spans,
         )  # fmt: skip
         if self.internal_stress:
             self.unsettled_projections += backend.internal_stresses(
@@ -248,7 +282,7 @@ class SSPRK2Stepper:
             )  # fmt: skip
         rate, moving = backend.basal_update(
             a1 * dt, state_in, state_out, self.kinds, self.geometry,
-            self.stage_coefficients, self.materials, p, region,
+            self.stage_coefficients, self.materials, p, region, self.spans,
             self.friction_record if last and self.internal_stress else None,
         )  # fmt: skip
         self.copy_to_ghosts(*state_out)
@@ -260,9 +294,11 @@ class SSPRK2Stepper:
         if is_empty(region):
             return dt_max, 0
         ring = grown(region, self.shape)
-        self.update_geometry(ring)
+        self.update_geometry(ring, self.grown_spans)
         state0 = self.state
-        dt = min(dt_max, self.stable_step(self.prepare(state0, region)))
+        dt = min(
+            dt_max, self.stable_step(self.prepare(state0, region, self.grown_spans))
+        )
 
         # Stage 1 writes U1 on the region; the ring around it is dry and at rest.
         ra, rb, ca, cb = ring
@@ -283,7 +319,7 @@ class SSPRK2Stepper:
                 break
             self.redone_steps += 1
             dt = min(dt, self.cfl / rate1)
-        self.prepare(state1, region)
+        self.prepare(state1, region, self.grown_spans)
         _, moved, clipped2, out2 = self.stage(
             0.5, 0.5, dt, state1, state0, region, last=True
         )
@@ -292,10 +328,10 @@ class SSPRK2Stepper:
         if drag:
             self.backend.basal_drag(
                 state0, *self.start_velocity, self.geometry, self.kinds,
-                self.parameters, dt, region,
+                self.parameters, dt, region, self.spans,
             )  # fmt: skip
             self.copy_to_ghosts(self.x_velocity, self.y_velocity)
-        self.record_maxima(region)
+        self.record_maxima(region, self.spans)
         self.substeps += 1
         self.outflow += 0.5 * dt * (out1 + out2)
         self.pore_pressure_clips += int(clipped1 + clipped2)
@@ -319,17 +355,17 @@ class SSPRK2Stepper:
         self.copy_to_ghosts(state.x_velocity, state.y_velocity)
         return True
 
-    def record_maxima(self, region):
+    def record_maxima(self, region, spans):
         """Raise the running maxima with the state at the end of a step."""
         p = self.parameters
         self.backend.record_maxima(
-            self.state, self.bed, self.kinds, p.dx, p.dy, region, self.maxima
+            self.state, self.bed, self.kinds, p.dx, p.dy, region, spans, self.maxima
         )
 
     def drain_at_rest(self, region, duration):
         """Drain a deposit at rest for ``duration`` seconds in one step."""
         if self.scalar_count == 3 and not is_empty(region):
-            self.update_geometry(grown(region, self.shape))
+            self.update_geometry(grown(region, self.shape), self.all_columns)
             p = self.parameters
             drain_at_rest(
                 self.state, self.kinds, self.geometry.cos_theta, p.diffusivity,

@@ -9,6 +9,7 @@ import pytest
 from landlab import RasterModelGrid
 
 from landlab_coulomb import CoulombMixtureFlow
+from landlab_coulomb.raster.wet_region import all_columns
 
 
 def _slope_grid(shape=(20, 20), angle=30.0, looped=False, spacing=1.0):
@@ -388,7 +389,9 @@ def test_recorded_speed_is_the_along_bed_speed_on_a_plane():
     v = np.full(shape, -2.0)
     maxima = RunningMaxima(np.zeros(shape), np.zeros(shape))
     state = FlowState(np.ones(shape), u, v, np.zeros((0, *shape)))
-    record_maxima(state, bed, kinds, 2.0, 2.0, (0, 5, 0, 6), maxima)
+    record_maxima(
+        state, bed, kinds, 2.0, 2.0, (0, 5, 0, 6), all_columns((5, 6)), maxima
+    )
     expected = math.sqrt(1.5**2 + 2.0**2 + (1.5 * gx - 2.0 * gy) ** 2)
     assert np.allclose(maxima.speed, expected, rtol=1e-14, atol=0)
     assert np.array_equal(maxima.thickness, np.ones(shape))

@@ -2,15 +2,17 @@
 
 :class:`~landlab_coulomb.stepper.SSPRK2Stepper` does all its work through a
 backend, an object with the operations below, each taking the named containers
-of :mod:`landlab_coulomb.state` and a region ``(r0, r1, c0, c1)``:
+of :mod:`landlab_coulomb.state`, a region ``(r0, r1, c0, c1)`` and, for the
+cell kernels, the row spans within it that hold the flow
+(:func:`~landlab_coulomb.raster.wet_region.row_spans`):
 
-- ``bed_geometry(bed, kinds, dx, dy, region, geometry)``;
+- ``bed_geometry(bed, kinds, dx, dy, region, spans, geometry)``;
 - ``prepare_stage(state, bed, kinds, geometry, materials, parameters, region,
-  slopes, coefficients) -> rate``;
+  spans, slopes, coefficients) -> rate``;
 - ``face_fluxes(direction, state, bed, kinds, slopes, coefficients, parameters,
-  spacing, region, faces)``;
+  spacing, region, spans, faces)``;
 - ``draining_factors(thickness, kinds, mass_x, mass_y, dt, dx, dy, region,
-  factor)``;
+  spans, grown_spans, factor)``;
 - ``explicit_update(...) -> (moved, clipped, outflow)``;
 - ``internal_stresses(dt, state_in, state_out, coefficients, kinds, materials,
   geometry, memories, parameters, region) -> unsettled``;
@@ -18,7 +20,7 @@ of :mod:`landlab_coulomb.state` and a region ``(r0, r1, c0, c1)``:
 - ``basal_drag(...)``;
 - ``creep_is_held(state, kinds, coefficients, materials, geometry, memories,
   record, dt, parameters, region) -> bool``;
-- ``record_maxima(state, bed, kinds, dx, dy, region, maxima)``;
+- ``record_maxima(state, bed, kinds, dx, dy, region, spans, maxima)``;
 - ``copy_to_ghosts(array, ghost, twin)`` and ``wet_bounding_box(thickness,
   kinds, row_lo, row_hi, col_lo, col_hi)``.
 

@@ -102,12 +102,26 @@ def _upwind_scalars(
             )
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def face_columns(spans, direction, r, c0, c1):
+    """``range`` bounds of the faces of row ``r`` (of ``direction``) that the
+    cells of the row ``spans`` read: both sides of each cell along a row; the
+    cells of rows ``r`` and ``r + 1`` across."""
+    if direction == 0:
+        return max(c0, spans[r, 0] - 1), min(c1, spans[r, 1])
+    first, stop = spans[r, 0], spans[r, 1]
+    if r + 1 < spans.shape[0]:
+        first, stop = min(first, spans[r + 1, 0]), max(stop, spans[r + 1, 1])
+    return max(c0, first), min(c1, stop)
+
+
 @njit(cache=True, parallel=True, error_model="numpy")
 def face_fluxes(
     direction, state, bed, kinds, slopes, coefficients, parameters, spacing, region,
-    faces,
+    spans, faces,
 ):  # fmt: skip
-    """Fluxes through the faces on the high side of the region's cells.
+    """Fluxes through the faces on the high side of the region's cells, those
+    that the cells of the row ``spans`` read (:func:`face_columns`).
 
     ``spacing`` is the cell size normal to the faces, used to turn a cell's
     Coulomb capacity into a flux for the static-face rule.
@@ -130,7 +144,8 @@ def face_fluxes(
     else:
         normal, normal_slope, tangential, tangential_slope = v, slope_v, u, slope_u
     for r in prange(r0, r1):
-        for c in range(c0, c1):
+        first, stop = face_columns(spans, direction, r, c0, c1)
+        for c in range(first, stop):
             rr = r + dr
             cr = c + dc
             if rr >= nrows or cr >= ncols:

@@ -4,24 +4,31 @@ zero, and no mass is deleted (``docs/decisions/draining-time-limiter.md``)."""
 from numba import njit, prange
 
 from ..raster.neighbours import CORE
+from ..raster.wet_region import columns_of
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def draining_factors(thickness, kinds, mass_x, mass_y, dt, dx, dy, region, factor):
+def draining_factors(
+    thickness, kinds, mass_x, mass_y, dt, dx, dy, region, spans, grown_spans, factor
+):  # fmt: skip
     """Scale of each cell's outgoing fluxes so that no cell is drained below zero.
 
     Conservative, and equal to 1 wherever the CFL condition alone keeps the
-    thickness positive. Cells outside the region (and on a one-cell ring around
-    it) get 1.
+    thickness positive. Computed on the region's cells within the row
+    ``spans``; the other cells of the ``grown_spans`` (the neighbours those
+    cells read) get 1.
     """
     r0, r1, c0, c1 = region
     nrows, ncols = thickness.shape
     ra, rb = max(r0 - 1, 0), min(r1 + 1, nrows)
     ca, cb = max(c0 - 1, 0), min(c1 + 1, ncols)
     for r in prange(ra, rb):
-        for c in range(ca, cb):
+        first, stop = columns_of(grown_spans, r, ca, cb)
+        inner_first, inner_stop = columns_of(spans, r, c0, c1)
+        for c in range(first, stop):
             factor[r, c] = 1.0
-            if r < r0 or r >= r1 or c < c0 or c >= c1 or kinds[r, c] != CORE:
+            outside = r < r0 or r >= r1 or c < inner_first or c >= inner_stop
+            if outside or kinds[r, c] != CORE:
                 continue
             out = (max(mass_x[r, c], 0.0) - min(mass_x[r, c - 1], 0.0)) / dx + (
                 max(mass_y[r, c], 0.0) - min(mass_y[r - 1, c], 0.0)

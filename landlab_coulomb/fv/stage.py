@@ -40,6 +40,7 @@ from ..physics.pore_pressure import (
 )
 from ..physics.sources import add_mass_and_momentum, add_scalar
 from ..raster.neighbours import CLOSED, CORE, OPEN, is_wet
+from ..raster.wet_region import columns_of
 from .fluxes import add_outflow, flux_divergence, scalar_flux_divergence
 from .positivity import upwind_limiters
 from .reconstruction import cell_slopes, zero_slopes
@@ -48,8 +49,9 @@ from .riemann import cfl_rate
 
 @njit(cache=True, parallel=True, error_model="numpy")
 def prepare_stage(
-    state, bed, kinds, geometry, materials, parameters, region, slopes, coefficients
-):
+    state, bed, kinds, geometry, materials, parameters, region, spans, slopes,
+    coefficients,
+):  # fmt: skip
     """Slopes and :class:`~landlab_coulomb.state.CellCoefficients` of ``state``
     on the region; returns the largest CFL rate of its core cells (1/s).
 
@@ -76,7 +78,8 @@ def prepare_stage(
     r0, r1, c0, c1 = region
     rates = np.zeros(max(r1 - r0, 1))
     for r in prange(r0, r1):
-        for c in range(c0, c1):
+        first, stop = columns_of(spans, r, c0, c1)
+        for c in range(first, stop):
             kind = kinds[r, c]
             if kind == CLOSED or kind == OPEN:
                 for direction in range(2):
@@ -118,9 +121,10 @@ def prepare_stage(
 def explicit_update(
     a0, a1, dt, last, base, state_in, state_out, kinds, factor, faces_x, faces_y,
     slopes, coefficients, stage_coefficients, materials, geometry, parameters,
-    sources, region,
+    sources, region, spans,
 ):  # fmt: skip
-    """The explicit part of a stage on the core cells of the region.
+    """The explicit part of a stage on the core cells of the region within the
+    row ``spans``.
 
     Writes ``state_out``'s thickness and scalars, its velocity before the
     internal stresses and basal resistance, and ``stage_coefficients``' lambda
@@ -148,7 +152,8 @@ def explicit_update(
     ns = state_in.scalars.shape[0]
     for r in prange(r0, r1):
         i = r - r0
-        for c in range(c0, c1):
+        first, stop = columns_of(spans, r, c0, c1)
+        for c in range(first, stop):
             if kinds[r, c] != CORE:
                 continue
             # (19) and the flux part of (39), limited for positivity.
@@ -266,7 +271,7 @@ def explicit_update(
 @njit(cache=True, parallel=True, error_model="numpy")
 def basal_update(
     dt_project, state_in, state_out, kinds, geometry, stage_coefficients,
-    materials, parameters, region, record=None,
+    materials, parameters, region, spans, record=None,
 ):  # fmt: skip
     """Basal resistance on the trial velocity of ``state_out`` over
     ``dt_project``.
@@ -286,7 +291,8 @@ def basal_update(
     moved_row = np.zeros(n, dtype=np.int64)
     for r in prange(r0, r1):
         i = r - r0
-        for c in range(c0, c1):
+        first, stop = columns_of(spans, r, c0, c1)
+        for c in range(first, stop):
             if kinds[r, c] != CORE:
                 continue
             h = state_out.thickness[r, c]

@@ -9,6 +9,7 @@ import math
 from numba import njit, prange
 
 from ..raster.neighbours import CORE, is_wet
+from ..raster.wet_region import columns_of
 
 
 def drag_coefficient(fluid_volume_fraction, fluid_viscosity, density):
@@ -32,7 +33,7 @@ def drag_exponent(dt, drag_coefficient, bed_normal_thickness):
 @njit(cache=True, parallel=True, error_model="numpy")
 def basal_drag_step(
     state, start_x_velocity, start_y_velocity, geometry, kinds, parameters, dt,
-    region,
+    region, spans,
 ):  # fmt: skip
     """Basal viscous drag of (39) over one step by exponential integration.
 
@@ -50,7 +51,8 @@ def basal_drag_step(
     thickness, u, v = state.thickness, state.x_velocity, state.y_velocity
     r0, r1, c0, c1 = region
     for r in prange(r0, r1):
-        for c in range(c0, c1):
+        first, stop = columns_of(spans, r, c0, c1)
+        for c in range(first, stop):
             h = thickness[r, c]
             if kinds[r, c] != CORE:
                 continue

@@ -14,6 +14,7 @@ from numba import njit, prange
 
 from ..fv.reconstruction import minmod
 from ..raster.neighbours import CORE, has_bed
+from ..raster.wet_region import columns_of
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -61,16 +62,18 @@ def limited_bed_slope(bed, kinds, r, c, dr, dc, spacing):
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def record_maxima(state, bed, kinds, dx, dy, region, maxima):
+def record_maxima(state, bed, kinds, dx, dy, region, spans, maxima):
     """Raise the running maxima of thickness and along-bed speed (with the
-    :func:`limited_bed_slope`) on the region's core cells."""
+    :func:`limited_bed_slope`) on the region's core cells within the row
+    ``spans``."""
     # Unpacked before the parallel loop: numba loses writes made through a
     # tuple's arrays inside prange (docs/decisions/named-state.md).
     thickness, u, v = state.thickness, state.x_velocity, state.y_velocity
     max_thickness, max_speed = maxima
     r0, r1, c0, c1 = region
     for r in prange(r0, r1):
-        for c in range(c0, c1):
+        first, stop = columns_of(spans, r, c0, c1)
+        for c in range(first, stop):
             if kinds[r, c] != CORE:
                 continue
             h = thickness[r, c]

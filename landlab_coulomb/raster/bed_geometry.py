@@ -6,6 +6,7 @@ import numpy as np
 from numba import njit, prange
 
 from .neighbours import CLOSED, has_bed
+from .wet_region import columns_of
 
 # Relative size below which a second difference of elevations is round-off.
 _PLANE_ROUND_OFF = 64.0 * np.finfo(np.float64).eps
@@ -73,8 +74,9 @@ def face_cross_metric(slope_normal, slope_tangent, cos_theta):
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def bed_geometry(bed, kinds, dx, dy, region, geometry):
-    """Bed gradient, Hessian and ``cos(theta)`` on the region's nodes.
+def bed_geometry(bed, kinds, dx, dy, region, spans, geometry):
+    """Bed gradient, Hessian and ``cos(theta)`` on the region's nodes within
+    the row ``spans`` (:func:`~landlab_coulomb.raster.wet_region.row_spans`).
 
     Centred differences; one-sided beside a closed node (closed nodes often hold
     NODATA elevations, so they are never read), zero if both sides are closed.
@@ -92,7 +94,8 @@ def bed_geometry(bed, kinds, dx, dy, region, geometry):
     )
     cos_theta = geometry.cos_theta
     for r in prange(r0, r1):
-        for c in range(c0, c1):
+        first, stop = columns_of(spans, r, c0, c1)
+        for c in range(first, stop):
             if kinds[r, c] == CLOSED:
                 bed_dx[r, c] = bed_dy[r, c] = 0.0
                 bed_dxx[r, c] = bed_dyy[r, c] = bed_dxy[r, c] = 0.0

@@ -50,6 +50,61 @@ def wet_bounding_box(thickness, kinds, row_lo, row_hi, col_lo, col_hi):
     return r0, r1 + 1, c0, c1 + 1
 
 
+@njit(cache=True, error_model="numpy")
+def row_spans(thickness, kinds, region, margin, spans):
+    """The columns of each row within ``margin`` cells (Chebyshev distance) of
+    a wet cell of the region: ``spans[r] = (first, stop)``, in place.
+
+    A row with none, and every row outside the region, gets ``(ncols, 0)``, so
+    that the union of two spans is their elementwise min and max. The kernels
+    of a sub-step work on these columns of their rows rather than on the
+    whole region, so that a flow diagonal to the raster costs what it would
+    aligned with it (``docs/decisions/wet-row-spans.md``).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> h = np.zeros((5, 6))
+    >>> h[2, 1] = h[3, 4] = 1.0
+    >>> kinds = np.zeros((5, 6), dtype=np.int8)  # all core
+    >>> spans = np.empty((5, 2), dtype=np.int64)
+    >>> row_spans(h, kinds, (0, 5, 0, 6), 1, spans)
+    >>> spans.tolist()
+    [[6, 0], [0, 3], [0, 6], [0, 6], [3, 6]]
+    """
+    nrows, ncols = thickness.shape
+    r0, r1, c0, c1 = region
+    first = np.full(nrows, ncols, dtype=np.int64)
+    last = np.full(nrows, -1, dtype=np.int64)
+    for r in range(r0, r1):
+        for c in range(c0, c1):
+            if thickness[r, c] > 0.0 and carries_flow(kinds[r, c]):
+                if first[r] == ncols:
+                    first[r] = c
+                last[r] = c
+    for r in range(nrows):
+        spans[r, 0], spans[r, 1] = ncols, 0
+        if r < r0 or r >= r1:
+            continue
+        for near in range(max(r - margin, r0), min(r + margin + 1, r1)):
+            if last[near] >= 0:
+                spans[r, 0] = min(spans[r, 0], max(first[near] - margin, c0))
+                spans[r, 1] = max(spans[r, 1], min(last[near] + margin + 1, c1))
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def columns_of(spans, r, c0, c1):
+    """``range`` bounds of row ``r``'s span within columns ``c0:c1``."""
+    return max(c0, spans[r, 0]), min(c1, spans[r, 1])
+
+
+def all_columns(shape):
+    """Spans of every column of every row (for :func:`row_spans`' users)."""
+    spans = np.zeros((shape[0], 2), dtype=np.int64)
+    spans[:, 1] = shape[1]
+    return spans
+
+
 def is_empty(region):
     """Whether a region holds no cell.
 

@@ -15,6 +15,7 @@ from landlab_coulomb.fv.stage import prepare_stage
 from landlab_coulomb.parameters import Materials, Parameters
 from landlab_coulomb.physics.basal_rheology import COULOMB
 from landlab_coulomb.raster.neighbours import CLOSED, CORE, OPEN
+from landlab_coulomb.raster.wet_region import all_columns
 from landlab_coulomb.state import (
     BedGeometry,
     CellCoefficients,
@@ -56,7 +57,8 @@ def _slopes(thickness, bed, kinds, bed_dx, bed_dy, u=None, v=None, tan_phi=0.0):
     coefficients = CellCoefficients(np.zeros(shape), np.zeros(shape), np.zeros(shape))
     prepare_stage(
         FlowState(thickness, u, v, np.zeros((0, *shape))), bed, kinds, geometry,
-        materials, _parameters(), (0, shape[0], 0, shape[1]), slopes, coefficients,
+        materials, _parameters(), (0, shape[0], 0, shape[1]), all_columns(shape),
+        slopes, coefficients,
     )  # fmt: skip
     return slopes, coefficients
 
@@ -68,7 +70,7 @@ def _faces(direction, order, thickness, u, v, bed, kinds, slopes, coefficients):
     face_fluxes(
         direction, FlowState(thickness, u, v, np.zeros((0, *shape))), bed, kinds,
         slopes, coefficients, _parameters(order), 1.0, (0, shape[0], 0, shape[1]),
-        faces,
+        all_columns(shape), faces,
     )  # fmt: skip
     return faces
 

@@ -4,6 +4,7 @@ import numpy as np
 
 from landlab_coulomb.fv.positivity import draining_factors
 from landlab_coulomb.raster.neighbours import CLOSED, CORE
+from landlab_coulomb.raster.wet_region import all_columns
 
 
 def _kinds_with_perimeter(shape, perimeter):
@@ -31,7 +32,10 @@ def test_draining_factors():
     mass_y[2, 2] = 0.2
     mass_y[1, 2] = 0.3
     factor = np.full(shape, np.nan)
-    draining_factors(h, kinds, mass_x, mass_y, 0.1, 1.0, 2.0, (0, 5, 0, 5), factor)
+    columns = all_columns(h.shape)
+    draining_factors(
+        h, kinds, mass_x, mass_y, 0.1, 1.0, 2.0, (0, 5, 0, 5), columns, columns, factor
+    )
     expected = np.ones(shape)
     expected[2, 2] = 0.1 / 0.16
     np.testing.assert_allclose(factor, expected, rtol=1e-15)

@@ -14,6 +14,7 @@ from landlab_coulomb.fv.stage import prepare_stage
 from landlab_coulomb.parameters import Materials, Parameters
 from landlab_coulomb.physics.basal_rheology import COULOMB
 from landlab_coulomb.raster.neighbours import CLOSED, CORE, OPEN
+from landlab_coulomb.raster.wet_region import all_columns
 from landlab_coulomb.state import BedGeometry, CellCoefficients, FlowState, zeros_slopes
 
 G = 9.80665
@@ -65,7 +66,8 @@ def _slopes(
     coefficients = CellCoefficients(np.zeros(shape), np.zeros(shape), np.zeros(shape))
     rate = prepare_stage(
         FlowState(thickness, u, v, scalars), bed, kinds, geometry, materials,
-        parameters, (0, shape[0], 0, shape[1]), slopes, coefficients,
+        parameters, (0, shape[0], 0, shape[1]), all_columns(shape), slopes,
+        coefficients,
     )  # fmt: skip
     return slopes, coefficients, rate
 

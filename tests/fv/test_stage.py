@@ -17,6 +17,7 @@ from landlab_coulomb.fv.stage import basal_update, explicit_update, prepare_stag
 from landlab_coulomb.parameters import Materials, Parameters
 from landlab_coulomb.physics.basal_rheology import COULOMB
 from landlab_coulomb.raster.neighbours import CLOSED, CORE
+from landlab_coulomb.raster.wet_region import all_columns
 from landlab_coulomb.state import (
     BedGeometry,
     CellCoefficients,
@@ -60,7 +61,7 @@ def _slopes(state, kinds, tan_phi=0.0):
     coefficients = CellCoefficients(np.zeros(shape), np.zeros(shape), np.zeros(shape))
     prepare_stage(
         state, zeros, kinds, geometry, _materials(shape, tan_phi), _parameters(),
-        (0, shape[0], 0, shape[1]), slopes, coefficients,
+        (0, shape[0], 0, shape[1]), all_columns(shape), slopes, coefficients,
     )  # fmt: skip
     return slopes, coefficients
 
@@ -70,7 +71,8 @@ def _faces(direction, order, state, kinds, slopes, coefficients):
     faces = zeros_faces(shape, 0)
     face_fluxes(
         direction, state, np.zeros(shape), kinds, slopes, coefficients,
-        _parameters(order), 1.0, (0, shape[0], 0, shape[1]), faces,
+        _parameters(order), 1.0, (0, shape[0], 0, shape[1]), all_columns(shape),
+        faces,
     )  # fmt: skip
     return faces
 
@@ -90,10 +92,11 @@ def _stage(a0, a1, dt, order, base, state_in, state_out, kinds, sl, co, fx, fy,
     moved, clipped, outflow = explicit_update(
         a0, a1, dt, False, base, state_in, state_out, kinds, factor, fx, fy, sl, co,
         stage_coefficients, materials, geometry, parameters, no_sources(), region,
+        all_columns(shape),
     )  # fmt: skip
     rate, moving = basal_update(
         a1 * dt, state_in, state_out, kinds, geometry, stage_coefficients,
-        materials, parameters, region,
+        materials, parameters, region, all_columns(shape),
     )  # fmt: skip
     return rate, moved + moving, clipped, outflow
 
@@ -107,7 +110,8 @@ def _run_stage(h, u, v, kinds, dt, order=2, tan_phi=0.0):
     fy = _faces(1, order, state, kinds, sl, co)
     factor = np.ones(shape)
     draining_factors(h, kinds, fx.mass, fy.mass, dt, 1.0, 1.0,
-                     (0, shape[0], 0, shape[1]), factor)  # fmt: skip
+                     (0, shape[0], 0, shape[1]), all_columns(shape),
+                     all_columns(shape), factor)  # fmt: skip
     out = FlowState(
         np.zeros(shape), np.zeros(shape), np.zeros(shape), np.zeros((0, *shape))
     )
@@ -180,7 +184,11 @@ def test_stage_rk2_conserves_mass():
     fx = _faces(0, 2, state1, kinds, sl, co)
     fy = _faces(1, 2, state1, kinds, sl, co)
     factor = np.ones(shape)
-    draining_factors(h1, kinds, fx.mass, fy.mass, dt, 1.0, 1.0, (0, 7, 0, 7), factor)
+    columns = all_columns(shape)
+    draining_factors(
+        h1, kinds, fx.mass, fy.mass, dt, 1.0, 1.0, (0, 7, 0, 7), columns, columns,
+        factor,
+    )  # fmt: skip
     # out aliases base, as in the solver
     base = FlowState(h.copy(), u.copy(), v.copy(), s0)
     _, _, _, outflow = _stage(

@@ -10,6 +10,7 @@ from landlab_coulomb.parameters import Parameters
 from landlab_coulomb.physics.basal_drag import basal_drag_step
 from landlab_coulomb.physics.basal_rheology import COULOMB
 from landlab_coulomb.raster.neighbours import CLOSED, CORE
+from landlab_coulomb.raster.wet_region import all_columns
 from landlab_coulomb.state import BedGeometry, FlowState
 
 G = 9.80665
@@ -45,7 +46,7 @@ def test_basal_drag_step_pure_decay():
     )  # fmt: skip
     basal_drag_step(
         FlowState(h, u, v, np.zeros((0, *shape))), old_u, old_v, geom, kinds,
-        parameters, 2.0, (0, 3, 0, 4),
+        parameters, 2.0, (0, 3, 0, 4), all_columns(shape),
     )  # fmt: skip
     decay = math.exp(-0.15)
     assert u[1, 1] == pytest.approx(1.5 * decay, rel=1e-14)

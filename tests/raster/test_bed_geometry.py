@@ -8,6 +8,7 @@ import pytest
 
 from landlab_coulomb.raster.bed_geometry import bed_geometry
 from landlab_coulomb.raster.neighbours import CLOSED, CORE, OPEN
+from landlab_coulomb.raster.wet_region import all_columns
 from landlab_coulomb.state import BedGeometry
 
 
@@ -24,7 +25,9 @@ def _quadratic(x, y):
 def _geometry(bed, kinds, dx, dy):
     shape = bed.shape
     out = BedGeometry(*(np.full(shape, np.nan) for _ in range(6)))
-    bed_geometry(bed, kinds, dx, dy, (0, shape[0], 0, shape[1]), out)
+    bed_geometry(
+        bed, kinds, dx, dy, (0, shape[0], 0, shape[1]), all_columns(shape), out
+    )
     return out[:6]  # the gradient, Hessian and cos(theta) it writes
 
 
