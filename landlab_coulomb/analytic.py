@@ -56,6 +56,7 @@ __all__ = [
     "theta_parameter",
     "translational_velocity",
     "voellmy_slab_velocity",
+    "window_l1",
 ]
 
 G = 9.80665
@@ -1397,3 +1398,47 @@ def thacker_planar_bowl(x, y, t, radius=1.0, depth=0.1, amplitude=0.5, g=G):
     u = np.where(wet, -sigma * omega * math.sin(omega * t), 0.0)
     v = np.where(wet, sigma * omega * math.cos(omega * t), 0.0)
     return _out(h), _out(u), _out(v), _out(bed)
+
+
+def window_l1(h, xi, dxi, exact, rear, front, margin=5.0):
+    """Relative L1 error of a 1-D profile against an exact one over a window.
+
+    The window is ``rear - margin dxi < xi < front + margin dxi``; the error is
+    ``sum |h - exact(xi)| dxi`` over it divided by the integral of ``exact``
+    over the same cells, by the trapezoidal rule on 200 000 intervals (so the
+    norm does not depend on how the cells sample a front).
+
+    Parameters
+    ----------
+    h, xi : array of float
+        The numerical profile and its cell centres (uniform spacing ``dxi``).
+    dxi : float
+        Cell size (m).
+    exact : callable
+        ``exact(s)``: the exact profile at positions ``s``.
+    rear, front : float
+        Ends of the exact solution's support (m).
+    margin : float, optional
+        Cells added beyond each end.
+
+    Returns
+    -------
+    l1 : float
+    window : ndarray of bool
+        The cells of the window.
+    denominator : float
+        The integral of the exact profile over the window.
+
+    Examples
+    --------
+    >>> xi = np.arange(10) + 0.5
+    >>> l1, window, area = window_l1(np.ones(10), xi, 1.0, np.ones_like, 2.0, 4.0, 1.0)
+    >>> round(l1, 12), int(window.sum()), round(area, 9)
+    (0.0, 4, 4.0)
+    """
+    w = (xi > rear - margin * dxi) & (xi < front + margin * dxi)
+    lo, hi = xi[w][0] - 0.5 * dxi, xi[w][-1] + 0.5 * dxi
+    s = np.linspace(lo, hi, 200_001)
+    denominator = float(np.trapezoid(exact(s), s))
+    error = float(np.sum(np.abs(h[w] - exact(xi[w]))) * dxi)
+    return error / denominator, w, denominator

@@ -11,8 +11,21 @@ boundary conditions are already set.
   St. Helens, Washington, from the Landlab tutorial data.
 * :func:`savage_hutter_band` lays a Savage–Hutter parabolic cap, uniform
   across a finite band, on a plane whose fall line is at any angle to the grid.
+
+The verification scenes of the tests and of ``benchmarks/accuracy_suite.py``
+(one copy of each, so that both measure the same thing):
+
+* :func:`dam_break_strip` and :func:`mangeney_strip`: one-row dam breaks on a
+  plane in slope coordinates (Mangeney et al. 2000; Ritter on the flat);
+* :func:`savage_hutter_strip`: the parabolic cap on a one-row strip;
+* :func:`plane_slab`: the uniform slab of (46);
+* :func:`viscous_channel`: the channel of (49);
+* :func:`flat_layer`: a static uniform layer, for the drainage of (63);
+* :func:`column_collapse`: a granular column against a wall;
+* :func:`thacker_bowl`: Thacker's paraboloid bowl.
 """
 
+import math
 import os
 from pathlib import Path
 
@@ -22,12 +35,22 @@ from landlab.io import esri_ascii
 from scipy.ndimage import distance_transform_edt
 
 __all__ = [
+    "column_collapse",
+    "dam_break_strip",
     "find_data_dir",
+    "flat_layer",
+    "mangeney_strip",
     "msh2021",
+    "plane_slab",
     "savage_hutter_band",
+    "savage_hutter_strip",
     "synthetic_valley",
     "thacker_bowl",
+    "viscous_channel",
 ]
+
+#: Standard gravity (m/s2), as in :mod:`landlab_coulomb.analytic`.
+_G = 9.80665
 
 #: Environment variable naming a data folder (the one that holds ``msh2021/``).
 DATA_ENV_VAR = "LANDLAB_COULOMB_DATA"
@@ -534,4 +557,251 @@ def thacker_bowl(cells=100):
     grid.add_field("mass_flow__thickness", h, at="node")
     grid.add_field("mass_flow__x_velocity", u, at="node")
     grid.add_field("mass_flow__y_velocity", v, at="node")
+    return grid
+
+
+def dam_break_strip(theta, h0, length, n_up, n_dn, dxi):
+    """A 3-row strip in slope coordinates for dam breaks on a plane.
+
+    Closed top and bottom rows, open ends; slope-parallel cells of ``dxi``
+    (horizontal spacing ``dxi cos(theta)``), bed ``b = -xi sin(theta)``, the dam
+    on the face at ``xi = 0`` with ``n_up`` cells behind it and ``n_dn`` ahead,
+    and a reservoir of bed-normal thickness ``h0`` over ``-length < xi < 0``.
+
+    Returns
+    -------
+    grid : RasterModelGrid
+    xi : ndarray
+        The cell centres along the strip (one row, m).
+
+    Examples
+    --------
+    >>> grid, xi = dam_break_strip(30.0, 2.0, 4.0, 6, 4, 1.0)
+    >>> grid.shape, xi[:2].tolist()
+    ((3, 10), [-5.5, -4.5])
+    """
+    th = np.radians(theta)
+    cos_t = np.cos(th)
+    ncols = n_up + n_dn
+    grid = RasterModelGrid((3, ncols), xy_spacing=dxi * cos_t)
+    grid.set_closed_boundaries_at_grid_edges(False, True, False, True)
+    xi = (np.arange(ncols) - n_up + 0.5) * dxi
+    xi_node = np.tile(xi, 3)
+    grid.add_field("topographic__elevation", -xi_node * np.sin(th), at="node")
+    grid.add_field(
+        "mass_flow__thickness",
+        np.where((xi_node < 0.0) & (xi_node > -length), h0 / cos_t, 0.0),
+        at="node",
+    )
+    return grid, xi
+
+
+def mangeney_strip(theta, delta, h0, t_end, dxi, coarse=2.0, g=_G):
+    """:func:`dam_break_strip` sized for Mangeney's dam break up to ``t_end``.
+
+    The reservoir spans ``-L < xi < 0`` with ``L = 2 c0 t_end + 25 m``
+    (``c0 = sqrt(g cos(theta) h0)``): in the frame sliding with the reservoir
+    the disturbance from its upstream tail travels at ``c0`` and meets the dam
+    rarefaction after ``t_end``, so the fan sees an infinite reservoir. The
+    strip reaches 20 m beyond the exact front at ``t_end``. Cell centres sit at
+    ``(k + 1/2) dxi``, aligned for every ``dxi = coarse / 2^j``, so that pairs
+    of fine cells restrict exactly onto a coarse one. ``theta = delta = 0`` is
+    Ritter's dam break.
+
+    Returns
+    -------
+    grid : RasterModelGrid
+    xi : ndarray
+        The cell centres along the strip (one row, m).
+
+    Examples
+    --------
+    >>> grid, xi = mangeney_strip(30.0, 20.0, 20.0, 10.0, 2.0)
+    >>> grid.shape
+    (3, 332)
+    """
+    from .analytic import mangeney_front_positions
+
+    c0 = math.sqrt(g * math.cos(math.radians(theta)) * h0)
+    length = 2.0 * c0 * t_end + 25.0
+    _, x_front = mangeney_front_positions(t_end, h0, theta, delta, g)
+    n_up = int(math.ceil((length + 6.0) / coarse) * round(coarse / dxi))
+    n_dn = int(math.ceil((float(x_front) + 20.0) / coarse) * round(coarse / dxi))
+    return dam_break_strip(theta, h0, length, n_up, n_dn, dxi)
+
+
+def savage_hutter_strip(
+    slope, spacing=1.0, length=50.0, thickness=5.0, duration=8.0, ahead=None,
+    behind=80.0, edges="looped", g=_G,
+):  # fmt: skip
+    """The Savage–Hutter parabolic cap on a one-row strip along the fall line.
+
+    Bed-normal thickness ``thickness (1 - (xi / length)^2)`` at slope-parallel
+    distance ``xi`` from the cap's centre, uniform across, released from rest;
+    ``behind`` m of strip above the centre and ``ahead`` (default: the
+    frictionless travel in ``duration`` plus 150 m) below it, in cells of
+    ``spacing`` along the slope. ``edges="looped"`` loops the strip across
+    (closed ends); ``"closed"`` closes all four edges.
+
+    Returns
+    -------
+    grid : RasterModelGrid
+    xi : ndarray
+        Slope-parallel position of every node from the cap's centre (m).
+
+    Examples
+    --------
+    >>> grid, xi = savage_hutter_strip(20.0, spacing=2.0)
+    >>> grid.shape, float(xi[40])
+    ((3, 168), 1.0)
+    """
+    th = np.radians(slope)
+    cos_t = np.cos(th)
+    if ahead is None:
+        ahead = 0.5 * g * np.sin(th) * duration**2 + 150.0
+    n_up, n_dn = int(behind / spacing), int(ahead / spacing)
+    ncols = n_up + n_dn
+    grid = RasterModelGrid((3, ncols), xy_spacing=spacing * cos_t)
+    if edges == "looped":
+        grid.set_looped_boundaries(True, False)
+        for edge in (grid.nodes_at_left_edge, grid.nodes_at_right_edge):
+            grid.status_at_node[edge] = grid.BC_NODE_IS_CLOSED
+    else:
+        grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
+    xi = np.tile((np.arange(ncols) - n_up + 0.5) * spacing, 3)
+    grid.add_field("topographic__elevation", -xi * np.sin(th), at="node")
+    normal = thickness * np.maximum(1.0 - (xi / length) ** 2, 0.0)
+    grid.add_field("mass_flow__thickness", normal / cos_t, at="node")
+    return grid, xi
+
+
+def plane_slab(theta, azimuth, thickness=1.0, half=31, margin=3, spacing=1.0, v0=0.0):
+    """A square slab of uniform bed-normal ``thickness`` on an inclined plane.
+
+    The bed is ``b = -tan(theta) (x cos(a) + y sin(a))`` about the grid's
+    centre; the slab covers ``2 half + 1`` cells square with ``margin`` dry
+    cells around it. With ``v0 > 0`` it starts at slope-parallel speed ``v0``
+    down the fall line (horizontal velocity ``v0 cos(theta) (cos a, sin a)``).
+
+    Returns
+    -------
+    grid : RasterModelGrid
+    centre : ndarray of bool
+        The central 3 x 3 cells, read before the edge waves arrive.
+    direction : ndarray
+        The unit fall-line direction ``(cos a, sin a)``.
+    along : ndarray
+        Horizontal distance of every node along the fall line from the centre.
+
+    Examples
+    --------
+    >>> grid, centre, direction, along = plane_slab(35.0, 30.0, half=5)
+    >>> grid.shape, int(centre.sum())
+    ((17, 17), 9)
+    """
+    n = 2 * half + 1 + 2 * margin
+    grid = RasterModelGrid((n, n), xy_spacing=spacing)
+    mid = 0.5 * (n - 1) * spacing
+    x = grid.x_of_node - mid
+    y = grid.y_of_node - mid
+    a = math.radians(azimuth)
+    direction = np.array([math.cos(a), math.sin(a)])
+    cos_t = math.cos(math.radians(theta))
+    along = x * direction[0] + y * direction[1]
+    grid.add_field(
+        "topographic__elevation", -math.tan(math.radians(theta)) * along, at="node"
+    )
+    extent = (half + 0.5) * spacing
+    inside = (np.abs(x) < extent) & (np.abs(y) < extent)
+    grid.add_field(
+        "mass_flow__thickness", np.where(inside, thickness / cos_t, 0.0), at="node"
+    )
+    if v0 > 0.0:
+        names = ("mass_flow__x_velocity", "mass_flow__y_velocity")
+        for name, d in zip(names, direction, strict=True):
+            grid.add_field(name, np.where(inside, v0 * cos_t * d, 0.0), at="node")
+    centre = (np.abs(x) < 1.5 * spacing) & (np.abs(y) < 1.5 * spacing)
+    return grid, centre, direction, along
+
+
+def viscous_channel(ncross, width, thickness=0.1, slope=10.0, length=8.0, dxi=0.1):
+    """A slab in a rectangular channel along the fall line, for (49).
+
+    A slab of bed-normal ``thickness`` and ``length`` m along the fall line of
+    a ``slope``-degree plane, ``width`` wide over ``ncross`` cells, in cells of
+    ``dxi`` along the slope, with 5 dry cells above it and 3 m below, closed
+    walls all round.
+
+    Returns
+    -------
+    grid : RasterModelGrid
+    middle : int
+        The column of the slab's middle.
+    y : ndarray
+        Cross-stream position of the core cells of a column from one wall (m).
+
+    Examples
+    --------
+    >>> grid, middle, y = viscous_channel(20, 0.2)
+    >>> grid.shape, middle, round(float(y[0]), 3)
+    ((22, 115), 45, 0.005)
+    """
+    th = math.radians(slope)
+    cos_t = math.cos(th)
+    dy = width / ncross
+    n_up, n_slab, n_dn = 5, int(round(length / dxi)), int(math.ceil(3.0 / dxi))
+    ncols = n_up + n_slab + n_dn
+    nrows = ncross + 2
+    grid = RasterModelGrid((nrows, ncols), xy_spacing=(dxi * cos_t, dy))
+    grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
+    xi = np.tile((np.arange(ncols) - n_up + 0.5) * dxi, nrows)
+    grid.add_field("topographic__elevation", -xi * math.sin(th), at="node")
+    inside = (xi > 0.0) & (xi < length)
+    grid.add_field(
+        "mass_flow__thickness", np.where(inside, thickness / cos_t, 0.0), at="node"
+    )
+    return grid, n_up + n_slab // 2, (np.arange(ncross) + 0.5) * dy
+
+
+def flat_layer(n=6, thickness=1.0):
+    """A uniform layer over the whole core of an ``n`` x ``n`` flat grid of 1 m
+    cells with closed walls: it cannot move, so only its pore pressure changes.
+
+    Examples
+    --------
+    >>> grid = flat_layer()
+    >>> float(grid.at_node["mass_flow__thickness"].sum())
+    16.0
+    """
+    grid = RasterModelGrid((n, n), xy_spacing=1.0)
+    grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
+    grid.add_zeros("topographic__elevation", at="node")
+    h = grid.add_zeros("mass_flow__thickness", at="node")
+    h[grid.core_nodes] = thickness
+    return grid
+
+
+def column_collapse(cells_per_width, width=1.0, height=1.0, run=4.0):
+    """A granular column against a closed wall on flat ground.
+
+    A column ``width`` wide and ``height`` high in cells of ``width /
+    cells_per_width``, uniform across a looped one-row strip that runs ``run``
+    m from the wall to a closed far end.
+
+    Examples
+    --------
+    >>> grid = column_collapse(8)
+    >>> grid.shape, float(grid.at_node["mass_flow__thickness"].sum())
+    ((3, 34), 8.0)
+    """
+    dx = width / cells_per_width
+    ncols = int(round(run / dx)) + 2
+    grid = RasterModelGrid((3, ncols), xy_spacing=dx)
+    grid.set_looped_boundaries(True, False)
+    for edge in (grid.nodes_at_left_edge, grid.nodes_at_right_edge):
+        grid.status_at_node[edge] = grid.BC_NODE_IS_CLOSED
+    grid.add_zeros("topographic__elevation", at="node")
+    thickness = grid.add_zeros("mass_flow__thickness", at="node")
+    core = grid.core_nodes
+    thickness[core[grid.x_of_node[core] - 0.5 * dx < width]] = height
     return grid

@@ -50,30 +50,3 @@ def smooth_noise(rng, shape, amplitude, passes=3):
             + np.roll(a, -1, 1)
         ) / 5.0
     return amplitude * a / np.abs(a).max()
-
-
-def dam_break_strip(theta, h0, length, n_up, n_dn, dxi):
-    """A 3-row strip in slope coordinates for dam breaks on a plane.
-
-    Closed top and bottom rows, open ends; slope-parallel cells of ``dxi``
-    (horizontal spacing ``dxi cos(theta)``), bed ``b = -xi sin(theta)``, the dam
-    on the face at ``xi = 0`` with ``n_up`` cells behind it and ``n_dn`` ahead,
-    and a reservoir of bed-normal thickness ``h0`` over ``-length < xi < 0``.
-    Returns ``(grid, xi)``, ``xi`` the cell centres along the strip.
-    """
-    from landlab import RasterModelGrid
-
-    th = np.radians(theta)
-    cos_t = np.cos(th)
-    ncols = n_up + n_dn
-    grid = RasterModelGrid((3, ncols), xy_spacing=dxi * cos_t)
-    grid.set_closed_boundaries_at_grid_edges(False, True, False, True)
-    xi = (np.arange(ncols) - n_up + 0.5) * dxi
-    xi_node = np.tile(xi, 3)
-    grid.add_field("topographic__elevation", -xi_node * np.sin(th), at="node")
-    grid.add_field(
-        "mass_flow__thickness",
-        np.where((xi_node < 0.0) & (xi_node > -length), h0 / cos_t, 0.0),
-        at="node",
-    )
-    return grid, xi

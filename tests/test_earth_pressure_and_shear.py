@@ -13,6 +13,7 @@ from landlab import RasterModelGrid
 
 from landlab_coulomb import CoulombMixtureFlow
 from landlab_coulomb import analytic as an
+from landlab_coulomb.scenes import column_collapse, savage_hutter_strip
 
 ZETA, DELTA, PHI_INT = 20.0, 12.0, 30.0
 L0, H0 = 50.0, 5.0  # half-length and centre bed-normal thickness (m)
@@ -34,18 +35,7 @@ def _cap_run(earth_pressure, spacing=1.0):
     Returns ``[(t, L, centroid)]``: L from the second moment (L^2 = 5 x
     variance), slope-parallel positions from the cap's initial centre.
     """
-    th = np.radians(ZETA)
-    cos_t = np.cos(th)
-    n_up, n_dn = int(80 / spacing), int(400 / spacing)
-    ncols = n_up + n_dn
-    grid = RasterModelGrid((3, ncols), xy_spacing=spacing * cos_t)
-    grid.set_looped_boundaries(True, False)
-    for edge in (grid.nodes_at_left_edge, grid.nodes_at_right_edge):
-        grid.status_at_node[edge] = grid.BC_NODE_IS_CLOSED
-    xi = np.tile((np.arange(ncols) - n_up + 0.5) * spacing, 3)
-    grid.add_field("topographic__elevation", -xi * np.sin(th), at="node")
-    normal = H0 * np.maximum(1.0 - (xi / L0) ** 2, 0.0)
-    grid.add_field("mass_flow__thickness", normal / cos_t, at="node")
+    grid, xi = savage_hutter_strip(ZETA, spacing, L0, H0, ahead=400.0)
     flow = CoulombMixtureFlow(
         grid,
         bed_friction_angle=DELTA,
@@ -184,15 +174,8 @@ def _column_collapse(cells_per_width, closure, max_time):
     runout is the distance from the wall face below which 99 % of the volume
     lies, ``far_end`` the thickness beside the far wall."""
     dx = 1.0 / cells_per_width
-    ncols = int(round(4.0 / dx)) + 2
-    grid = RasterModelGrid((3, ncols), xy_spacing=dx)
-    grid.set_looped_boundaries(True, False)
-    for edge in (grid.nodes_at_left_edge, grid.nodes_at_right_edge):
-        grid.status_at_node[edge] = grid.BC_NODE_IS_CLOSED
-    grid.add_zeros("topographic__elevation", at="node")
-    thickness = grid.add_zeros("mass_flow__thickness", at="node")
-    core = grid.core_nodes
-    thickness[core[grid.x_of_node[core] - 0.5 * dx < 1.0]] = 1.0
+    grid = column_collapse(cells_per_width)
+    thickness = grid.at_node["mass_flow__thickness"]
     flow = CoulombMixtureFlow(
         grid,
         internal_friction_angle=40.0,

@@ -39,12 +39,18 @@ import math
 
 import numpy as np
 import pytest
-from conftest import dam_break_strip, smooth_noise
+from conftest import smooth_noise
 from landlab import RasterModelGrid
 
 from landlab_coulomb import CoulombMixtureFlow
 from landlab_coulomb import analytic as an
 from landlab_coulomb.physics.coulomb_friction import coulomb_deceleration
+from landlab_coulomb.scenes import (
+    dam_break_strip,
+    flat_layer,
+    plane_slab,
+    viscous_channel,
+)
 
 G = 9.80665
 RHO = 2000.0
@@ -128,11 +134,7 @@ def _fd_uniform():
 
 def _flat_layer(method="series", mode="pressure", kappa=LAYER_KAPPA, n=6):
     """A uniform layer over the whole core of an n x n grid (closed walls)."""
-    grid = RasterModelGrid((n, n), xy_spacing=1.0)
-    grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
-    grid.add_zeros("topographic__elevation", at="node")
-    h = grid.add_zeros("mass_flow__thickness", at="node")
-    h[grid.core_nodes] = LAYER_H
+    grid = flat_layer(n, LAYER_H)
     flow = _flow(
         grid,
         bed_friction_angle=20.0,
@@ -346,32 +348,16 @@ def _plane_slab(theta, azimuth, phi, v0=0.0, pressure=None, **kwargs):
 
     Returns ``(grid, flow, centre, cos_theta, direction, x_along)``.
     """
-    n = 2 * HALF + 1 + 2 * MARGIN
-    grid = RasterModelGrid((n, n), xy_spacing=1.0)
-    mid = 0.5 * (n - 1)
-    x = grid.x_of_node - mid
-    y = grid.y_of_node - mid
-    a = math.radians(azimuth)
-    direction = np.array([math.cos(a), math.sin(a)])
-    cos_t = math.cos(math.radians(theta))
-    tan_t = math.tan(math.radians(theta))
-    along = x * direction[0] + y * direction[1]
-    grid.add_field("topographic__elevation", -tan_t * along, at="node")
-    inside = (np.abs(x) <= HALF) & (np.abs(y) <= HALF)
-    grid.add_field(
-        "mass_flow__thickness", np.where(inside, SLAB_H / cos_t, 0.0), at="node"
+    grid, centre, direction, along = plane_slab(
+        theta, azimuth, SLAB_H, HALF, MARGIN, v0=v0
     )
-    if v0 > 0.0:
-        names = ("mass_flow__x_velocity", "mass_flow__y_velocity")
-        for name, d in zip(names, direction, strict=True):
-            grid.add_field(name, np.where(inside, v0 * cos_t * d, 0.0), at="node")
+    cos_t = math.cos(math.radians(theta))
     if pressure is not None:
         sigma0 = _sigma0(grid)
         grid.add_field(
             "mass_flow__basal_pore_pressure", pressure(grid, along, sigma0), at="node"
         )
     flow = _flow(grid, bed_friction_angle=phi, internal_friction_angle=phi, **kwargs)
-    centre = (np.abs(x) <= 1.0) & (np.abs(y) <= 1.0)
     return grid, flow, centre, cos_t, direction, along
 
 
@@ -842,11 +828,11 @@ def test_lambda_step_advected_without_new_extrema(mode):
 
 def _ritter_l1(h, xi, dxi, h0, t_end):
     c0 = math.sqrt(G * h0)
-    w = (xi > -c0 * t_end - 5.0 * dxi) & (xi < 2.0 * c0 * t_end + 5.0 * dxi)
-    s = np.linspace(xi[w][0] - 0.5 * dxi, xi[w][-1] + 0.5 * dxi, 200_001)
-    denominator = np.trapezoid(an.ritter_dam_break(s, t_end, h0, G)[0], s)
-    exact = an.ritter_dam_break(xi[w], t_end, h0, G)[0]
-    return float(np.sum(np.abs(h[w] - exact)) * dxi / denominator)
+
+    def exact(s):
+        return an.ritter_dam_break(s, t_end, h0, G)[0]
+
+    return an.window_l1(h, xi, dxi, exact, -c0 * t_end, 2.0 * c0 * t_end)[0]
 
 
 @functools.cache
@@ -1018,21 +1004,10 @@ def _channel(
     unsettled_projection_count): y from one wall, the slope-parallel speed
     |u| / cos(theta), (49) with Theta = tan(theta).
     """
-    th = math.radians(CHANNEL_THETA)
-    cos_t = math.cos(th)
+    cos_t = math.cos(math.radians(CHANNEL_THETA))
     width = aspect * CHANNEL_H
-    dy = width / ncross
-    n_up, n_slab, n_dn = 5, int(round(length / dxi)), int(math.ceil(3.0 / dxi))
-    ncols = n_up + n_slab + n_dn
-    nrows = ncross + 2
-    grid = RasterModelGrid((nrows, ncols), xy_spacing=(dxi * cos_t, dy))
-    grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
-    xi = np.tile((np.arange(ncols) - n_up + 0.5) * dxi, nrows)
-    grid.add_field("topographic__elevation", -xi * math.sin(th), at="node")
-    inside = (xi > 0.0) & (xi < length)
-    grid.add_field(
-        "mass_flow__thickness", np.where(inside, CHANNEL_H / cos_t, 0.0), at="node"
-    )
+    grid, mid, y = viscous_channel(ncross, width, CHANNEL_H, CHANNEL_THETA, length, dxi)
+    nrows, ncols = grid.shape
     flow = _flow(
         grid,
         bed_friction_angle=bed_friction_angle,
@@ -1044,12 +1019,10 @@ def _channel(
         closed_boundaries=closed_boundaries,
     )
     flow.run_one_step(t_end)
-    mid = n_up + n_slab // 2
     u = grid.at_node["mass_flow__x_velocity"].reshape(nrows, ncols)
     v = grid.at_node["mass_flow__y_velocity"].reshape(nrows, ncols)
     H = grid.at_node["mass_flow__thickness"].reshape(nrows, ncols)
     speed = u[1:-1, mid] / cos_t
-    y = (np.arange(ncross) + 0.5) * dy
     kwargs = {
         "pore_pressure_ratio": kappa,
         "fluid_viscosity": CHANNEL_MU,

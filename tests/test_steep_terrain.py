@@ -11,7 +11,7 @@ from landlab import RasterModelGrid
 
 from landlab_coulomb import CoulombMixtureFlow
 from landlab_coulomb import analytic as an
-from landlab_coulomb.scenes import savage_hutter_band
+from landlab_coulomb.scenes import savage_hutter_band, savage_hutter_strip
 
 L0, H0, T_END = 50.0, 5.0, 8.0
 
@@ -39,22 +39,7 @@ def cap_on_strip(zeta, delta, phi_int, closure, edges="looped", spacing=1.0, **k
     """The cap on a one-row strip along the fall line (azimuth 0), uniform
     across: looped across (``edges="looped"``) or between closed edges
     (``"closed"``). Returns ``(L, centroid)`` at 8 s, slope-parallel (m)."""
-    th = np.radians(zeta)
-    cos_t = np.cos(th)
-    travel = 0.5 * 9.80665 * np.sin(th) * T_END**2
-    n_up, n_dn = int(80 / spacing), int((travel + 150.0) / spacing)
-    ncols = n_up + n_dn
-    grid = RasterModelGrid((3, ncols), xy_spacing=spacing * cos_t)
-    if edges == "looped":
-        grid.set_looped_boundaries(True, False)
-        for edge in (grid.nodes_at_left_edge, grid.nodes_at_right_edge):
-            grid.status_at_node[edge] = grid.BC_NODE_IS_CLOSED
-    else:
-        grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
-    xi = np.tile((np.arange(ncols) - n_up + 0.5) * spacing, 3)
-    grid.add_field("topographic__elevation", -xi * np.sin(th), at="node")
-    normal = H0 * np.maximum(1.0 - (xi / L0) ** 2, 0.0)
-    grid.add_field("mass_flow__thickness", normal / cos_t, at="node")
+    grid, xi = savage_hutter_strip(zeta, spacing, L0, H0, T_END, edges=edges)
     _run_cap(grid, delta, phi_int, closure, **kw)
     core = grid.core_nodes
     return _moments(grid.at_node["mass_flow__thickness"][core], xi[core])

@@ -27,11 +27,11 @@ import math
 
 import numpy as np
 import pytest
-from conftest import dam_break_strip
 from landlab import RasterModelGrid
 
 from landlab_coulomb import CoulombMixtureFlow
 from landlab_coulomb import analytic as an
+from landlab_coulomb.scenes import mangeney_strip, plane_slab
 
 G = 9.80665
 RHO = 2000.0
@@ -73,26 +73,8 @@ def _plane_slab(theta, azimuth, phi, v0=0.0, mu=0.0, h=SLAB_H, **options):
 
     Returns ``(grid, flow, centre, cos_theta, direction)``.
     """
-    n = 2 * HALF + 1 + 2 * MARGIN
-    grid = RasterModelGrid((n, n), xy_spacing=1.0)
-    mid = 0.5 * (n - 1)
-    x = grid.x_of_node - mid
-    y = grid.y_of_node - mid
-    a = math.radians(azimuth)
-    direction = np.array([math.cos(a), math.sin(a)])
+    grid, centre, direction, _ = plane_slab(theta, azimuth, h, HALF, MARGIN, v0=v0)
     cos_t = math.cos(math.radians(theta))
-    tan_t = math.tan(math.radians(theta))
-    grid.add_field(
-        "topographic__elevation",
-        -tan_t * (x * direction[0] + y * direction[1]),
-        at="node",
-    )
-    inside = (np.abs(x) <= HALF) & (np.abs(y) <= HALF)
-    grid.add_field("mass_flow__thickness", np.where(inside, h / cos_t, 0.0), at="node")
-    if v0 > 0.0:
-        names = ("mass_flow__x_velocity", "mass_flow__y_velocity")
-        for name, d in zip(names, direction, strict=True):
-            grid.add_field(name, np.where(inside, v0 * cos_t * d, 0.0), at="node")
     kwargs = {
         "bed_friction_angle": phi,
         "internal_friction_angle": phi,
@@ -102,7 +84,6 @@ def _plane_slab(theta, azimuth, phi, v0=0.0, mu=0.0, h=SLAB_H, **options):
     if mu > 0.0:
         kwargs.update(fluid_viscosity=mu, lateral_viscous_stress=False)
     flow = CoulombMixtureFlow(grid, **kwargs, **options)
-    centre = (np.abs(x) <= 1.0) & (np.abs(y) <= 1.0)
     return grid, flow, centre, cos_t, direction
 
 
@@ -379,50 +360,21 @@ def test_slab_below_yield_stays_at_rest_with_voellmy():
 # ---------------------------------------------------------------------------
 
 
-def _window_l1(h_num, xi, dxi, exact, x_rear, x_front):
-    """L1 of h over [x_rear - 5 dxi, x_front + 5 dxi] / integral of h_exact there.
-
-    ``exact(s)`` returns the exact bed-normal h at slope positions s; the
-    denominator is integrated on a fine grid (200 000 intervals).
-    """
-    w = (xi > x_rear - 5.0 * dxi) & (xi < x_front + 5.0 * dxi)
-    lo, hi = xi[w][0] - 0.5 * dxi, xi[w][-1] + 0.5 * dxi
-    s = np.linspace(lo, hi, 200_001)
-    denominator = np.trapezoid(exact(s), s)
-    return (
-        float(np.sum(np.abs(h_num[w] - exact(xi[w]))) * dxi / denominator),
-        w,
-        denominator,
-    )
-
-
 @functools.cache
 def _dam_break(theta, delta, h0, t_end, dxi, coarse=2.0):
     """Dam break on a plane of theta degrees, bed friction delta, in slope coordinates.
 
     A strip of 3 rows (one core row, closed top and bottom edges: 1-D), open
-    ends. Cells are dxi long along the slope (dx = dxi cos(theta) horizontally);
-    the bed is b = -xi sin(theta). The dam is the face at xi = 0; cell centres
-    sit at (k + 1/2) dxi, aligned for every dxi = coarse / 2^j so that pairs of
-    fine cells restrict exactly onto a coarse cell. The reservoir of bed-normal
-    thickness h0 (vertical h0 / cos(theta)) spans -L < xi < 0 with
-    L = 2 c0 t + 25 m: in the frame sliding with the reservoir the disturbance
-    from its upstream tail travels at c0 and meets the dam rarefaction at
-    t = L / (2 c0), after the end of the run, so the fan window sees an infinite
-    reservoir.
+    ends, from :func:`landlab_coulomb.scenes.mangeney_strip`: cells dxi long
+    along the slope, aligned for every dxi = coarse / 2^j so that pairs of
+    fine cells restrict exactly onto a coarse cell, and a reservoir long
+    enough that the fan window sees an infinite one.
 
     Returns ``(xi, h)``: cell centres and bed-normal thickness along the strip.
     """
-    th = math.radians(theta)
-    cos_t = math.cos(th)
-    c0 = math.sqrt(G * cos_t * h0)
-    length = 2.0 * c0 * t_end + 25.0
-    _, x_front = an.mangeney_front_positions(t_end, h0, theta, delta, G)
-    n_up = int(math.ceil((length + 6.0) / coarse) * round(coarse / dxi))
-    n_dn = int(math.ceil((float(x_front) + 20.0) / coarse) * round(coarse / dxi))
-    ncols = n_up + n_dn
-    rows = 3
-    grid, xi = dam_break_strip(theta, h0, length, n_up, n_dn, dxi)
+    cos_t = math.cos(math.radians(theta))
+    grid, xi = mangeney_strip(theta, delta, h0, t_end, dxi, coarse)
+    rows, ncols = grid.shape
     flow = CoulombMixtureFlow(
         grid,
         bed_friction_angle=delta,
@@ -445,7 +397,7 @@ def _mangeney_l1(theta, delta, h0, t_end, dxi):
     def exact(s):
         return an.mangeney_dam_break(s, t_end, h0, theta, delta, G)[0]
 
-    l1, window, denominator = _window_l1(h, xi, dxi, exact, x_rear, x_front)
+    l1, window, denominator = an.window_l1(h, xi, dxi, exact, x_rear, x_front)
     return l1, window, denominator
 
 
@@ -542,7 +494,7 @@ def _ritter_l1(dxi, h0=1.0, t_end=5.0):
     def exact(s):
         return an.ritter_dam_break(s, t_end, h0, G)[0]
 
-    l1, _, _ = _window_l1(h, xi, dxi, exact, -c0 * t_end, 2.0 * c0 * t_end)
+    l1, _, _ = an.window_l1(h, xi, dxi, exact, -c0 * t_end, 2.0 * c0 * t_end)
     return l1
 
 
