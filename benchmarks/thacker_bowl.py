@@ -49,25 +49,26 @@ REFERENCES = (
 )
 
 
-def run(cells, terrain_metric):
-    """One period at ``cells``^2: (relative L1, relative volume error, CPU s,
-    sub-steps)."""
+def run(cells, terrain_metric, **options):
+    """One period at ``cells``^2 (``options`` go to the component, e.g.
+    ``order`` and ``cfl``): (relative L1, relative volume error, CPU s,
+    sub-steps, wall s)."""
     grid = thacker_bowl(cells)
     x, y = grid.x_of_node, grid.y_of_node
     flow = CoulombMixtureFlow(
         grid, bed_friction_angle=0.0, earth_pressure="hydrostatic",
         curvature=False, lateral_viscous_stress=False,
-        terrain_metric=terrain_metric,
+        terrain_metric=terrain_metric, **options,
     )  # fmt: skip
     volume = flow.volume
-    start = time.process_time()
+    start, wall = time.process_time(), time.perf_counter()
     flow.run_one_step(2.0 * math.pi / math.sqrt(2.0 * G * 0.1))
-    cpu = time.process_time() - start
+    cpu, wall = time.process_time() - start, time.perf_counter() - wall
     exact, *_ = thacker_planar_bowl(x, y, flow.time)
     core = grid.core_nodes
     error = np.abs(grid.at_node["mass_flow__thickness"][core] - exact[core]).sum()
     drift = abs(flow.volume + flow.outflow_volume - volume) / volume
-    return error / exact[core].sum(), drift, cpu, flow.substep_count
+    return error / exact[core].sum(), drift, cpu, flow.substep_count, wall
 
 
 def plot(rows, path):
@@ -118,7 +119,7 @@ def main(argv=None):
     for cells in CELLS:
         for metric in (True, False):
             runs = [run(cells, metric) for _ in range(args.repeats)]
-            error, drift, _, substeps = runs[0]
+            error, drift, _, substeps, _ = runs[0]
             cpu = statistics.median(r[2] for r in runs)
             rows.append({
                 "cells": cells, "terrain_metric": metric, "relative_l1": error,
