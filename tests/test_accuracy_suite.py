@@ -82,8 +82,9 @@ def test_error_falls_with_refinement_at_order_2(quick, name):
 def test_round_off_cases_stay_exact(quick, name):
     """The hydrostatic slab of (46) and the series drainage of (63) are exact
     at every resolution (measured <= 5.3e-13 and 9.3e-17); their other
-    setting is not: the Coulomb closure moves the finite slab's centre by
-    about 1 % (its transverse shear reaches it from the edges), and the
+    setting is not: the Coulomb closure slows the finite slab's centre by
+    about 1 % (its transverse shear carries the edges' difference inward;
+    docs/speed_and_accuracy.md section 4), and the
     first-term approximation of (63) is 6.7-10.8 % of kappa off."""
     case = _case(quick, name)
     assert max(_errors(case, "order 2")) < 1e-12
