@@ -916,7 +916,10 @@ class CoulombMixtureFlow(Component):
             age = stepper.scalars[1][window][kept] if stepper.scalar_count == 3 else 0.0
             value = self._undrained_ratio(old, np.broadcast_to(age, old.shape), s0)
             if self._parameters.pressure_mode:
-                value = value * s0
+                # A ratio that a nearly drained age made huge may overflow:
+                # it then matches no state and the field is rewritten.
+                with np.errstate(over="ignore"):
+                    value = value * s0
             # _undrained_ratio clips at lambda = 1, so an old p_bed above the
             # new sigma_0 (a liquefied cell that thinned) would also match; it
             # is not admissible and is rewritten.

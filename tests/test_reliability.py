@@ -553,3 +553,29 @@ def test_film_just_above_dry_thickness_carries_its_mass():
     flow.run_one_step(2.0)
     moved = (h[below].sum() - before) / 1.2e-6
     assert moved > 0.1
+
+
+@pytest.mark.filterwarnings("error::RuntimeWarning")
+def test_nearly_drained_films_raise_no_overflow_warning():
+    """Films drained to a tiny fraction made the written-field check multiply
+    a huge undrained ratio by sigma_0: a RuntimeWarning for the user, about a
+    value that is then rewritten anyway."""
+    grid = RasterModelGrid((36, 40), xy_spacing=2.0)
+    x, y = grid.x_of_node, grid.y_of_node
+    along, across = (x + y) / np.sqrt(2.0), (y - x) / np.sqrt(2.0)
+    grid.add_field(
+        "topographic__elevation",
+        -0.5 * along + 0.4 * np.abs(across) + 0.05 * np.sin(x / 3.0),
+        at="node",
+    )
+    r = np.hypot(x - 14.0, y - 14.0)
+    grid.add_field(
+        "mass_flow__thickness", np.where(r < 8.0, 2.0 - r / 4.0, 0.0), at="node"
+    )
+    flow = CoulombMixtureFlow(
+        grid, bed_friction_angle=15.0, earth_pressure="hydrostatic",
+        pore_pressure_ratio=0.4, hydraulic_diffusivity=1e-3,
+    )  # fmt: skip
+    for _ in range(3):
+        flow.run_one_step(1.0)
+    assert np.all(np.isfinite(grid.at_node["mass_flow__basal_pore_pressure"]))
