@@ -76,8 +76,10 @@ class ExplicitSwitch(KPassWaveSpeed):
 
     def earth_pressure_pass(
         self, direction, state_in, state_out, coefficients, kinds, materials,
-        geometry, memory, parameters, dt, region, cross,
+        geometry, memory, parameters, dt, region, spans, cross,
     ):  # fmt: skip
+        # Every position of each line is searched: this study does not need
+        # the spans.
         velocity = (state_out.x_velocity, state_out.y_velocity)[direction]
         start = (state_in.x_velocity, state_in.y_velocity)[direction]
         explicit_switch_pass(

@@ -137,6 +137,9 @@ class SSPRK2Stepper:
         self.all_columns = all_columns(shape)
         self.spans = self.all_columns.copy()
         self.grown_spans = self.all_columns.copy()
+        # The same for the columns, for the internal-stress chains along them.
+        self.all_rows = all_columns(shape[::-1])
+        self.column_spans = self.all_rows.copy()
 
     # -- state ------------------------------------------------------------------
 
@@ -183,8 +186,14 @@ class SSPRK2Stepper:
         if self.looped or self.sources.active or self.thickness is None:
             self.spans[:] = self.all_columns
             self.grown_spans[:] = self.all_columns
+            self.column_spans[:] = self.all_rows
             return
         row_spans(self.thickness, self.kinds, region, MARGIN, self.spans)
+        r0, r1, c0, c1 = region
+        row_spans(
+            self.thickness.T, self.kinds.T, (c0, c1, r0, r1), MARGIN,
+            self.column_spans,
+        )  # fmt: skip
         row_spans(
             self.thickness, self.kinds, grown(region, self.shape), MARGIN + 1,
             self.grown_spans,
@@ -279,6 +288,7 @@ class SSPRK2Stepper:
             self.unsettled_projections += backend.internal_stresses(
                 a1 * dt, state_in, state_out, self.stage_coefficients, self.kinds,
                 self.materials, self.geometry, self.stress_memory, p, region,
+                (self.spans, self.column_spans),
             )  # fmt: skip
         rate, moving = backend.basal_update(
             a1 * dt, state_in, state_out, self.kinds, self.geometry,

@@ -32,12 +32,13 @@ class NumbaCPU:
 
     def earth_pressure_pass(
         self, direction, state_in, state_out, coefficients, kinds, materials,
-        geometry, memory, parameters, dt, region, cross,
+        geometry, memory, parameters, dt, region, spans, cross,
     ):  # fmt: skip
         """Earth pressure (24)/(25) on the velocity component normal to the
-        faces of ``direction``, its bed-metric part on the other component
-        added to ``cross`` (one array per component); returns the unsettled
-        chains.
+        faces of ``direction``, on the chains within the line ``spans`` (rows
+        if ``direction`` is 0, columns if 1), its bed-metric part on the other
+        component added to ``cross`` (one array per component); returns the
+        unsettled chains.
 
         The normal pass does not read the frame extension, but it is handed
         the shear's array so that both passes share one compiled kernel (None
@@ -45,22 +46,23 @@ class NumbaCPU:
         """
         return _pass(
             direction, False, state_out, coefficients, kinds, materials, geometry,
-            memory, parameters, dt, region, cross, self._scratch(state_out)[1],
+            memory, parameters, dt, region, spans, cross,
+            self._scratch(state_out)[1],
         )  # fmt: skip
 
     def transverse_shear_pass(
         self, direction, state_out, coefficients, kinds, materials, geometry,
-        memory, parameters, dt, region, cross, extension,
+        memory, parameters, dt, region, spans, cross, extension,
     ):  # fmt: skip
         """Transverse shear (30) on the velocity component tangential to the
-        faces of ``direction`` (the metric part as in
+        faces of ``direction`` (the spans and the metric part as in
         :meth:`earth_pressure_pass`), not resisting the grid shear rates
         ``extension`` that the fall-line frame's normal strain makes
         (:func:`~landlab_coulomb.physics.transverse_shear.frame_extension_field`);
         returns the unsettled chains."""
         return _pass(
             direction, True, state_out, coefficients, kinds, materials, geometry,
-            memory, parameters, dt, region, cross, extension,
+            memory, parameters, dt, region, spans, cross, extension,
         )  # fmt: skip
 
     def _scratch(self, state):
@@ -74,10 +76,12 @@ class NumbaCPU:
 
     def internal_stresses(
         self, dt, state_in, state_out, coefficients, kinds, materials, geometry,
-        memories, parameters, region,
+        memories, parameters, region, line_spans,
     ):  # fmt: skip
         """Earth pressure along rows and columns, then transverse shear, on the
-        trial velocity of ``state_out``; returns the unsettled chains.
+        trial velocity of ``state_out``, on the chains within ``line_spans``
+        (the spans of the rows and of the columns); returns the unsettled
+        chains.
 
         What the bed metric moves across components is added after both
         directions, so that neither direction sees the other's first and a
@@ -91,18 +95,20 @@ class NumbaCPU:
         for direction in (0, 1):
             unsettled += self.earth_pressure_pass(
                 direction, state_in, state_out, coefficients, kinds, materials,
-                geometry, memories[direction], parameters, dt, region, cross,
+                geometry, memories[direction], parameters, dt, region,
+                line_spans[direction], cross,
             )  # fmt: skip
         _add_cross(state_out, cross, region)
         frame_extension_field(
             kinds, state_out.thickness, state_out.x_velocity, state_out.y_velocity,
             geometry.slope_x, geometry.slope_y, parameters.dry_thickness,
-            parameters.dx, parameters.dy, region, extension,
+            parameters.dx, parameters.dy, region, line_spans[0], extension,
         )  # fmt: skip
         for direction in (0, 1):
             unsettled += self.transverse_shear_pass(
                 direction, state_out, coefficients, kinds, materials, geometry,
-                memories[direction], parameters, dt, region, cross, extension,
+                memories[direction], parameters, dt, region, line_spans[direction],
+                cross, extension,
             )  # fmt: skip
         _add_cross(state_out, cross, region)
         return unsettled
@@ -120,7 +126,7 @@ def _add_cross(state, cross, region):
 
 def _pass(
     direction, shear, state, coefficients, kinds, materials, geometry, memory,
-    parameters, dt, region, cross, extension,
+    parameters, dt, region, spans, cross, extension,
 ):  # fmt: skip
     """:func:`internal_stress_pass` on the normal velocity component of the
     faces of ``direction``, or on the tangential one if ``shear``."""
@@ -130,6 +136,6 @@ def _pass(
         direction, shear, state.thickness, coefficients, kinds, materials,
         geometry, velocities[acted], cross[1 - acted], memory, dt,
         parameters.dry_thickness,
-        (parameters.dx, parameters.dy)[direction], region, parameters.rough_walls,
-        extension,
+        (parameters.dx, parameters.dy)[direction], region, spans,
+        parameters.rough_walls, extension,
     )  # fmt: skip

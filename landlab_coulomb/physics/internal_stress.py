@@ -317,8 +317,8 @@ def _project_chain(
 @njit(cache=True, parallel=True, error_model="numpy")
 def internal_stress_pass(
     direction, shear, thickness, coefficients, kinds, materials, geometry,
-    velocity, other, memory, dt, dry_thickness, spacing, region, rough_walls,
-    extension=None,
+    velocity, other, memory, dt, dry_thickness, spacing, region, spans,
+    rough_walls, extension=None,
 ):  # fmt: skip
     """Project one velocity component along the chains of one direction.
 
@@ -339,24 +339,34 @@ def internal_stress_pass(
     from the fall-line frame's normal strain, which the shear does not resist
     (:func:`assemble_chain`); None: the grid frame.
 
+    ``spans`` (shape ``(lines, 2)``: rows if ``direction`` is 0, columns if 1)
+    bound the positions searched for chains on each line
+    (:func:`~landlab_coulomb.raster.wet_region.row_spans`: every wet cell of
+    the line lies within its span); a looped line is searched whole.
+
     Returns the number of chains whose active-set iteration did not settle.
     """
     first_line, last_line, first, last = chain_lines(direction, region)
     unsettled = np.zeros(last_line - first_line, dtype=np.int64)
     size = kinds.shape[1] if direction == 0 else kinds.shape[0]
     for line in prange(first_line, last_line):
-        scratch = np.empty((SCRATCH_ROWS, last - first + 2))
-        position, stop = first, last
         # A looped line (both ends looped ghosts, docs/decisions/cyclic-chains.md):
         # all wet, one cyclic chain; a wet run across the seam, one chain that
         # wraps; the runs in between as usual.
-        period = 0
         low_r, low_c = chain_cell(direction, line, 0, 0)
         high_r, high_c = chain_cell(direction, line, size - 1, 0)
-        if (
+        looped = (
             first == 0 and last == size and size > 3
             and kinds[low_r, low_c] == GHOST and kinds[high_r, high_c] == GHOST
-        ):  # fmt: skip
+        )  # fmt: skip
+        position, stop = first, last
+        if not looped:
+            position, stop = max(first, spans[line, 0]), min(last, spans[line, 1])
+            if position >= stop:
+                continue
+        scratch = np.empty((SCRATCH_ROWS, last - first + 2))
+        period = 0
+        if looped:
             period = size - 2
             head = 1
             while head <= period and in_chain(

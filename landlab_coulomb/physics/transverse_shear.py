@@ -30,6 +30,7 @@ import math
 from numba import njit, prange
 
 from ..raster.neighbours import CORE, GHOST, is_wet
+from ..raster.wet_region import columns_of
 
 #: Bed slope (tan theta) from which the fall line is the shear's frame; below
 #: it the extension offset fades as ``|grad b|^2 / FRAME_SLOPE^2`` to 0 on flat
@@ -132,14 +133,16 @@ def _derivative(field, kinds, thickness, dry_thickness, r, c, dr, dc, spacing):
 @njit(cache=True, parallel=True, error_model="numpy")
 def frame_extension_field(
     kinds, thickness, x_velocity, y_velocity, slope_x, slope_y, dry_thickness,
-    dx, dy, region, out,
+    dx, dy, region, spans, out,
 ):  # fmt: skip
-    """:func:`frame_extension_rate` on the region's wet core cells (0 on the
-    others), from the cell-centred velocity gradient over wet core
-    neighbours (:func:`_derivative`). Written to ``out`` in place."""
+    """:func:`frame_extension_rate` on the region's wet core cells within the
+    row ``spans`` (0 on the others there), from the cell-centred velocity
+    gradient over wet core neighbours (:func:`_derivative`). Written to
+    ``out`` in place."""
     r0, r1, c0, c1 = region
     for r in prange(r0, r1):
-        for c in range(c0, c1):
+        first, stop = columns_of(spans, r, c0, c1)
+        for c in range(first, stop):
             out[r, c] = 0.0
             if kinds[r, c] != CORE or not is_wet(thickness[r, c], dry_thickness):
                 continue

@@ -9,6 +9,7 @@ from explicit_switch import explicit_switch_pass
 from landlab_coulomb.parameters import Materials
 from landlab_coulomb.physics.internal_stress import internal_stress_pass
 from landlab_coulomb.raster.neighbours import CLOSED, CORE, OPEN
+from landlab_coulomb.raster.wet_region import all_columns
 from landlab_coulomb.state import BedGeometry, CellCoefficients, StressMemory
 
 
@@ -68,7 +69,7 @@ def _pass(direction, shear, kinds, thickness, velocity, start=None,
     return internal_stress_pass(
         direction, shear, thickness, coefficients, kinds, materials,
         _flat(shape, cos_theta), velocity, np.zeros(shape), memory, dt, 1e-6, 1.0,
-        region, True,
+        region, all_columns(shape[::-1] if direction else shape), True,
     ), normal  # fmt: skip
 
 
@@ -174,7 +175,8 @@ def test_all_four_passes_conserve_momentum_on_a_grid(seed):
             unsettled = internal_stress_pass(
                 direction, shear, h, coefficients, kinds, materials,
                 _flat(shape, 0.9), (u, v)[component], (u, v)[1 - component],
-                memory[direction], 0.05, 1e-6, 1.0, region, True,
+                memory[direction], 0.05, 1e-6, 1.0, region,
+                all_columns(shape[::-1] if direction else shape), True,
             )  # fmt: skip
             assert unsettled == 0
     scale = (h * (np.abs(start[0]) + np.abs(start[1]))).sum()

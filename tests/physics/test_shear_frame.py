@@ -17,6 +17,7 @@ from landlab_coulomb.physics.transverse_shear import (
     frame_extension_rate,
 )
 from landlab_coulomb.raster.neighbours import CLOSED, CORE
+from landlab_coulomb.raster.wet_region import all_columns
 from landlab_coulomb.state import BedGeometry, CellCoefficients, StressMemory
 
 SLOPE = math.tan(math.radians(35.0))
@@ -134,7 +135,7 @@ def test_field_of_a_uniform_extension_is_its_grid_shear():
     out = np.full(shape, np.nan)
     frame_extension_field(
         kinds, thickness, u, v, geometry.slope_x, geometry.slope_y, 1e-6, 2.0,
-        2.0, (1, shape[0] - 1, 1, shape[1] - 1), out,
+        2.0, (1, shape[0] - 1, 1, shape[1] - 1), all_columns(shape), out,
     )  # fmt: skip
     wet = (kinds == CORE) & (thickness > 1e-6)
     expected = 0.1 * math.sin(math.radians(30.0)) * math.cos(math.radians(30.0))
@@ -153,10 +154,12 @@ def test_field_of_a_radially_spreading_pile_is_zero():
     out = np.empty(shape)
     args = (kinds, thickness, u, v)
     frame_extension_field(*args, geometry.slope_x, geometry.slope_y, 1e-6, 2.0,
-                          2.0, region, out)  # fmt: skip
+                          2.0, region, all_columns(shape), out)  # fmt: skip
     assert np.abs(out[1:-1, 1:-1]).max() < 1e-15
     flat = np.zeros(shape)
-    frame_extension_field(*args, flat, flat, 1e-6, 2.0, 2.0, region, out)
+    frame_extension_field(
+        *args, flat, flat, 1e-6, 2.0, 2.0, region, all_columns(shape), out
+    )
     assert np.all(out[1:-1, 1:-1] == 0.0)
 
 
@@ -180,7 +183,8 @@ def _shear_pass(direction, kinds, thickness, geometry, u, v, extension):
     region = (1, shape[0] - 1, 1, shape[1] - 1)
     return internal_stress_pass(
         direction, True, thickness, coefficients, kinds, materials, geometry,
-        acted, np.zeros(shape), memory, 0.1, 1e-6, 2.0, region, False, extension,
+        acted, np.zeros(shape), memory, 0.1, 1e-6, 2.0, region,
+        all_columns(shape[::-1] if direction else shape), False, extension,
     )  # fmt: skip
 
 
@@ -200,7 +204,7 @@ def test_shear_does_not_resist_a_uniform_extension_at_30_degrees(direction):
     extension = np.zeros(shape)
     frame_extension_field(
         kinds, thickness, u, v, geometry.slope_x, geometry.slope_y, 1e-6, 2.0,
-        2.0, (1, shape[0] - 1, 1, shape[1] - 1), extension,
+        2.0, (1, shape[0] - 1, 1, shape[1] - 1), all_columns(shape), extension,
     )  # fmt: skip
     acted = (v, u)[direction]
     before = acted.copy()
