@@ -61,16 +61,16 @@ import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
-os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-import numpy as np  # noqa: E402
-import thacker_bowl  # noqa: E402
+import numba
+import numpy as np
+import thacker_bowl
 
-from landlab_coulomb import CoulombMixtureFlow  # noqa: E402
-from landlab_coulomb import analytic as an  # noqa: E402
-from landlab_coulomb.cli import DEMO_DEFAULTS  # noqa: E402
-from landlab_coulomb.scenes import (  # noqa: E402
+from landlab_coulomb import CoulombMixtureFlow
+from landlab_coulomb import analytic as an
+from landlab_coulomb.cli import DEMO_DEFAULTS
+from landlab_coulomb.scenes import (
     column_collapse,
     flat_layer,
     mangeney_strip,
@@ -79,7 +79,7 @@ from landlab_coulomb.scenes import (  # noqa: E402
     synthetic_valley,
     viscous_channel,
 )
-from landlab_coulomb.scoring import flow_event_record  # noqa: E402
+from landlab_coulomb.scoring import flow_event_record
 
 RESULTS = Path(__file__).resolve().parent / "results"
 # Order 1 on the demo's coarse cells warns (docs/decisions/
@@ -567,7 +567,7 @@ def run_suite(quick=False, repeats=1, cases=None):
         + (f" --repeats {repeats}" if repeats > 1 else ""),
         "date": datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d"),
         "machine": f"{platform.machine()}, {os.cpu_count()} cores (shared)",
-        "numba_threads": int(os.environ["NUMBA_NUM_THREADS"]),
+        "numba_threads": numba.get_num_threads(),
         "repeats": repeats,
         "quick": quick,
         "cfl_default": CFL_DEFAULT,
@@ -658,6 +658,7 @@ def main(argv=None):
         "--replot", action="store_true", help="redraw the figure from the JSON"
     )
     args = parser.parse_args(argv)
+    numba.set_num_threads(1)
     stem = RESULTS / ("accuracy_suite_quick" if args.quick else "accuracy_suite")
     if args.replot:
         plot(

@@ -31,22 +31,20 @@ Run: ``python benchmarks/term_costs.py [--repeats 3]``.
 import argparse
 import json
 import math
-import os
 import platform
 import statistics
 import time
 from pathlib import Path
 
-os.environ.setdefault("NUMBA_NUM_THREADS", "1")
+import numba
+import numpy as np
+from msh2021_sensitivity import json_ready
 
-import numpy as np  # noqa: E402
-from msh2021_sensitivity import json_ready  # noqa: E402
-
-from landlab_coulomb import CoulombMixtureFlow  # noqa: E402
-from landlab_coulomb.cli import DEMO_DEFAULTS, MSH2021_DEFAULTS  # noqa: E402
-from landlab_coulomb.scaling import advise  # noqa: E402
-from landlab_coulomb.scenes import msh2021, synthetic_valley  # noqa: E402
-from landlab_coulomb.scoring import flow_event_record  # noqa: E402
+from landlab_coulomb import CoulombMixtureFlow
+from landlab_coulomb.cli import DEMO_DEFAULTS, MSH2021_DEFAULTS
+from landlab_coulomb.scaling import advise
+from landlab_coulomb.scenes import msh2021, synthetic_valley
+from landlab_coulomb.scoring import flow_event_record
 
 RESULTS = Path(__file__).resolve().parent / "results"
 FOOTPRINT = 0.1  # m
@@ -199,12 +197,13 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3)
     args = parser.parse_args(argv)
+    numba.set_num_threads(1)
     RESULTS.mkdir(exist_ok=True)
     results = {scene: measure(scene, args.repeats) for scene in SCENES}
     out = {
         "command": f"python benchmarks/term_costs.py --repeats {args.repeats}",
         "machine": platform.processor() or platform.machine(),
-        "numba_threads": int(os.environ["NUMBA_NUM_THREADS"]),
+        "numba_threads": numba.get_num_threads(),
         "footprint_threshold": FOOTPRINT,
         "scenes": results,
     }

@@ -25,19 +25,17 @@ Run: ``python benchmarks/thacker_bowl.py [--repeats 3]``.
 import argparse
 import json
 import math
-import os
 import platform
 import statistics
 import time
 from pathlib import Path
 
-os.environ.setdefault("NUMBA_NUM_THREADS", "1")
+import numba
+import numpy as np
 
-import numpy as np  # noqa: E402
-
-from landlab_coulomb import CoulombMixtureFlow  # noqa: E402
-from landlab_coulomb.analytic import G, thacker_planar_bowl  # noqa: E402
-from landlab_coulomb.scenes import thacker_bowl  # noqa: E402
+from landlab_coulomb import CoulombMixtureFlow
+from landlab_coulomb.analytic import G, thacker_planar_bowl
+from landlab_coulomb.scenes import thacker_bowl
 
 RESULTS = Path(__file__).resolve().parent / "results"
 CELLS = (50, 100, 200)
@@ -112,6 +110,7 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3)
     args = parser.parse_args(argv)
+    numba.set_num_threads(1)
     RESULTS.mkdir(exist_ok=True)
     run(20, True)
     run(20, False)  # compile or load the kernels; not counted
@@ -134,7 +133,7 @@ def main(argv=None):
     out = {
         "command": f"python benchmarks/thacker_bowl.py --repeats {args.repeats}",
         "machine": platform.processor() or platform.machine(),
-        "numba_threads": int(os.environ["NUMBA_NUM_THREADS"]),
+        "numba_threads": numba.get_num_threads(),
         "references": [
             {"label": label, "relative_l1": error, "cpu_time": cpu}
             for label, error, cpu in REFERENCES

@@ -12,6 +12,7 @@ import json
 import math
 from pathlib import Path
 
+import numba
 import pytest
 from accuracy_suite import CASES, run_suite
 
@@ -43,8 +44,14 @@ ORDER_ONE_WORSE = ("mangeney30", "mangeney35", "ritter", "channel", "bowl", "dem
 
 @pytest.fixture(scope="module")
 def quick():
-    """The quick suite's record, through a JSON round trip as the docs read it."""
-    return json.loads(json.dumps(run_suite(quick=True)))
+    """The quick suite's record, through a JSON round trip as the docs read
+    it, on one numba thread as the benchmark runs it."""
+    threads = numba.get_num_threads()
+    numba.set_num_threads(1)
+    try:
+        return json.loads(json.dumps(run_suite(quick=True)))
+    finally:
+        numba.set_num_threads(threads)
 
 
 def _case(record, name):

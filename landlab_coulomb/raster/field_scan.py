@@ -3,8 +3,8 @@ the user change?
 
 :class:`~landlab_coulomb.CoulombMixtureFlow` checks and re-reads its fields at
 every call, since users may edit them in between. Done with numpy masks that
-took a dozen passes over the raster: 60 ms a call on a 2048 x 2048 DEM, more
-than a small slide's sub-steps cost. :func:`scan_fields` does it in one
+took a dozen passes over the raster, a call cost 125 ms on a 2048 x 2048 DEM
+whatever the size of the flow. :func:`scan_fields` does it in one pass
 (``docs/decisions/field-scan.md``).
 """
 
