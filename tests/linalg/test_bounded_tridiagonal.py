@@ -193,3 +193,20 @@ def test_chain_between_two_walls_locks():
     )
     new = velocity + step * (force[:4] - force[1:])
     np.testing.assert_allclose(new, 0.0, atol=1e-9)
+
+
+def test_forces_far_below_the_velocities_keep_their_precision():
+    """A channel's cross-stream shear at lambda close to 1: velocities of 0.1
+    m/s, bounds of 1e-17. The forces a locked face carries are as small as
+    the round-off of the velocities, so a solve that summed velocities from
+    the chain's end (a rigid-block solve tried for speed) never settled here;
+    the elimination settles at once."""
+    n = 20
+    velocity = 0.1 * np.sin(np.pi * (np.arange(n) + 0.5) / n)
+    strain = np.diff(np.concatenate(([0.0], velocity, [0.0])))
+    bound = 2e-17 * np.sin(np.pi * np.arange(n + 1) / n)
+    step = np.full(n, 0.8)
+    force, active, work = np.zeros(n + 1), np.full(n + 1, 2.0), np.empty((8, n + 1))
+    iterations = bounded_chain_forces(step, strain, -bound, bound, force, active, work)
+    assert 0 < iterations <= 3
+    assert np.all(np.abs(force) <= bound * (1.0 + 1e-9))
