@@ -49,6 +49,7 @@ from landlab import RasterModelGrid  # noqa: E402
 from landlab_coulomb import CoulombMixtureFlow  # noqa: E402
 from landlab_coulomb import analytic as an  # noqa: E402
 from landlab_coulomb.backends.numba_cpu import NumbaCPU  # noqa: E402
+from landlab_coulomb.scenes import looped_strip  # noqa: E402
 
 RESULTS = Path(__file__).resolve().parent / "results"
 G = 9.80665
@@ -71,16 +72,13 @@ RULES = {"k_pass": KPassWaveSpeed, "max(1,k_act)": NumbaCPU}
 
 def strip(length, dx, left="closed", right="closed"):
     """A 3-row strip, looped across (uniform in y, no side walls)."""
-    ncols = int(round(length / dx)) + 2
-    grid = RasterModelGrid((3, ncols), xy_spacing=dx)
-    grid.set_looped_boundaries(True, False)
+    grid = looped_strip(int(round(length / dx)) + 2, dx)
     for kind, edge in (
         (left, grid.nodes_at_left_edge),
         (right, grid.nodes_at_right_edge),
     ):
-        grid.status_at_node[edge] = (
-            grid.BC_NODE_IS_CLOSED if kind == "closed" else grid.BC_NODE_IS_FIXED_VALUE
-        )
+        if kind != "closed":
+            grid.status_at_node[edge] = grid.BC_NODE_IS_FIXED_VALUE
     grid.add_zeros("topographic__elevation", at="node")
     grid.add_zeros("mass_flow__thickness", at="node")
     grid.add_zeros("mass_flow__x_velocity", at="node")
@@ -163,10 +161,7 @@ def cap(spacing=1.0, **kw):
     cos_t = math.cos(th)
     n_up, n_dn = int(80 / spacing), int(400 / spacing)
     ncols = n_up + n_dn
-    grid = RasterModelGrid((3, ncols), xy_spacing=spacing * cos_t)
-    grid.set_looped_boundaries(True, False)
-    for edge in (grid.nodes_at_left_edge, grid.nodes_at_right_edge):
-        grid.status_at_node[edge] = grid.BC_NODE_IS_CLOSED
+    grid = looped_strip(ncols, spacing * cos_t)
     xi = np.tile((np.arange(ncols) - n_up + 0.5) * spacing, 3)
     grid.add_field("topographic__elevation", -xi * math.sin(th), at="node")
     normal = CAP["H0"] * np.maximum(1.0 - (xi / CAP["L0"]) ** 2, 0.0)

@@ -46,10 +46,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numba  # noqa: E402
 import numpy as np  # noqa: E402
 from explicit_switch import ExplicitSwitch  # noqa: E402
-from landlab import RasterModelGrid  # noqa: E402
 
 from landlab_coulomb import CoulombMixtureFlow  # noqa: E402
 from landlab_coulomb.analytic import earth_pressure_coefficients  # noqa: E402
+from landlab_coulomb.scenes import column_collapse  # noqa: E402
 
 RESULTS = Path(__file__).resolve().parent / "results"
 
@@ -79,18 +79,7 @@ def column_grid(cells_per_width, length=DOMAIN_LENGTH):
     The core row has ``length / dx`` cells; the first core cell centre is at
     dx/2 from the wall face.
     """
-    dx = COLUMN_WIDTH / cells_per_width
-    ncols = int(round(length / dx)) + 2
-    grid = RasterModelGrid((3, ncols), xy_spacing=dx)
-    grid.set_looped_boundaries(True, False)
-    grid.status_at_node[grid.nodes_at_left_edge] = grid.BC_NODE_IS_CLOSED
-    grid.status_at_node[grid.nodes_at_right_edge] = grid.BC_NODE_IS_CLOSED
-    grid.add_zeros("topographic__elevation", at="node")
-    thickness = grid.add_zeros("mass_flow__thickness", at="node")
-    core = grid.core_nodes
-    from_wall = grid.x_of_node[core] - 0.5 * dx
-    thickness[core[from_wall < COLUMN_WIDTH]] = COLUMN_HEIGHT
-    return grid
+    return column_collapse(cells_per_width, COLUMN_WIDTH, COLUMN_HEIGHT, length)
 
 
 def make_flow(grid, method):

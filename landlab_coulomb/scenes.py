@@ -661,12 +661,10 @@ def savage_hutter_strip(
         ahead = 0.5 * g * np.sin(th) * duration**2 + 150.0
     n_up, n_dn = int(behind / spacing), int(ahead / spacing)
     ncols = n_up + n_dn
-    grid = RasterModelGrid((3, ncols), xy_spacing=spacing * cos_t)
     if edges == "looped":
-        grid.set_looped_boundaries(True, False)
-        for edge in (grid.nodes_at_left_edge, grid.nodes_at_right_edge):
-            grid.status_at_node[edge] = grid.BC_NODE_IS_CLOSED
+        grid = looped_strip(ncols, spacing * cos_t)
     else:
+        grid = RasterModelGrid((3, ncols), xy_spacing=spacing * cos_t)
         grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
     xi = np.tile((np.arange(ncols) - n_up + 0.5) * spacing, 3)
     grid.add_field("topographic__elevation", -xi * np.sin(th), at="node")
@@ -781,6 +779,24 @@ def flat_layer(n=6, thickness=1.0):
     return grid
 
 
+def looped_strip(ncols, spacing):
+    """A one-row strip: 3 rows of ``ncols`` nodes of ``spacing`` (m), looped
+    across (uniform in y, no side walls), closed at both ends; the 1-D scenes
+    of the verification and stability studies.
+
+    Examples
+    --------
+    >>> grid = looped_strip(6, 0.5)
+    >>> grid.shape, len(grid.core_nodes)
+    ((3, 6), 4)
+    """
+    grid = RasterModelGrid((3, ncols), xy_spacing=spacing)
+    grid.set_looped_boundaries(True, False)
+    for edge in (grid.nodes_at_left_edge, grid.nodes_at_right_edge):
+        grid.status_at_node[edge] = grid.BC_NODE_IS_CLOSED
+    return grid
+
+
 def column_collapse(cells_per_width, width=1.0, height=1.0, run=4.0):
     """A granular column against a closed wall on flat ground.
 
@@ -795,11 +811,7 @@ def column_collapse(cells_per_width, width=1.0, height=1.0, run=4.0):
     ((3, 34), 8.0)
     """
     dx = width / cells_per_width
-    ncols = int(round(run / dx)) + 2
-    grid = RasterModelGrid((3, ncols), xy_spacing=dx)
-    grid.set_looped_boundaries(True, False)
-    for edge in (grid.nodes_at_left_edge, grid.nodes_at_right_edge):
-        grid.status_at_node[edge] = grid.BC_NODE_IS_CLOSED
+    grid = looped_strip(int(round(run / dx)) + 2, dx)
     grid.add_zeros("topographic__elevation", at="node")
     thickness = grid.add_zeros("mass_flow__thickness", at="node")
     core = grid.core_nodes

@@ -14,20 +14,17 @@ import numpy as np
 import pytest
 from cfl_wave_speed import collision, extrema, profile, total_variation
 from k_pass_wave_speed import KPassWaveSpeed
-from landlab import RasterModelGrid
 
 from landlab_coulomb import CoulombMixtureFlow
 from landlab_coulomb import analytic as an
+from landlab_coulomb.scenes import looped_strip
 
 G = 9.80665
 
 
 def _block(phi_int, phi_bed, kappa, earth_pressure="coulomb"):
     """A 1 m block, 2 m long, at rest on a flat strip of 1/8 m cells."""
-    grid = RasterModelGrid((3, 34), xy_spacing=0.125)
-    grid.set_looped_boundaries(True, False)
-    for edge in (grid.nodes_at_left_edge, grid.nodes_at_right_edge):
-        grid.status_at_node[edge] = grid.BC_NODE_IS_CLOSED
+    grid = looped_strip(34, 0.125)
     grid.add_zeros("topographic__elevation", at="node")
     h = grid.add_zeros("mass_flow__thickness", at="node")
     core = grid.core_nodes
